@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.25)
+project(vigil VERSION 0.1.0 DESCRIPTION "Certified Bernstein-polynomial planning for persistent UAV monitoring" LANGUAGES CXX)
+
+option(VIGIL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VIGIL_BUILD_BENCHMARKS "Build the Google Benchmark binaries in bench/" OFF)
+option(VIGIL_BUILD_EXAMPLES "Build the numbered examples" ON)
+option(VIGIL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+set(VIGIL_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Flags shared by every target built here (not exported to consumers).
+add_library(vigil_build_flags INTERFACE)
+target_compile_options(vigil_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(VIGIL_WARNINGS_AS_ERRORS)
+  target_compile_options(vigil_build_flags INTERFACE -Werror)
+endif()
+if(VIGIL_SANITIZE)
+  target_compile_options(vigil_build_flags INTERFACE -fsanitize=${VIGIL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(vigil_build_flags INTERFACE -fsanitize=${VIGIL_SANITIZE})
+endif()
+
+# ---- the library -------------------------------------------------------------------------------
+# Every translation unit under src/ belongs to the one library target.
+file(GLOB_RECURSE VIGIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(vigil ${VIGIL_SOURCES})
+add_library(vigil::vigil ALIAS vigil)
+target_include_directories(vigil PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vigil PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:vigil_build_flags>)
+target_compile_features(vigil PUBLIC cxx_std_20)
+set_target_properties(vigil PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION})
+
+# ---- the command-line tool ---------------------------------------------------------------------
+add_executable(vigil_cli apps/vigil/main.cpp)
+set_target_properties(vigil_cli PROPERTIES OUTPUT_NAME vigil)
+target_link_libraries(vigil_cli PRIVATE vigil::vigil vigil_build_flags)
+
+# ---- install and export ------------------------------------------------------------------------
+install(TARGETS vigil vigil_cli EXPORT vigilTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/vigil DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT vigilTargets NAMESPACE vigil:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vigil)
+configure_package_config_file(cmake/vigilConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/vigilConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vigil)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vigilConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vigilConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/vigilConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vigil)
+
+if(VIGIL_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(VIGIL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VIGIL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,67 @@
+# vigil — the user's entry point over CMake.
+#   make demo    install what is missing, build (Release), run the main job on a default scenario
+#   make test    install what is missing, build, run every test
+#   make asan    the same tests in an AddressSanitizer + UndefinedBehaviorSanitizer build
+#   make bench   build and run the benchmarks in bench/
+#   make format  clang-format the sources in place; make format-check only checks
+# Variables: BUILD_DIR (build), WERROR=ON (warnings are errors), JOBS (parallel build jobs).
+
+BUILD_DIR ?= build
+ASAN_DIR ?= build-asan
+BENCH_DIR ?= build-bench
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+WERROR ?= OFF
+CMAKE ?= cmake
+CTEST ?= ctest
+DEMO_OUT ?= out/demo
+
+SOURCES := $(shell git ls-files '*.cpp' '*.hpp' 2>/dev/null || find include src apps tests bench examples -name '*.[ch]pp')
+
+.PHONY: all deps configure build demo test asan bench format format-check clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+configure: deps
+	@mkdir -p $(BUILD_DIR)
+	@$(CMAKE) -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DVIGIL_BUILD_TESTS=ON \
+	  -DVIGIL_BUILD_EXAMPLES=ON -DVIGIL_WARNINGS_AS_ERRORS=$(WERROR) > $(BUILD_DIR)/configure.log 2>&1 \
+	  || (cat $(BUILD_DIR)/configure.log; exit 1)
+
+build: configure
+	@$(CMAKE) --build $(BUILD_DIR) -j $(JOBS)
+
+demo: build
+	@$(BUILD_DIR)/examples/vigil_example_01_kernel_tour
+
+test: build
+	@$(CTEST) --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+asan: deps
+	@mkdir -p $(ASAN_DIR)
+	@$(CMAKE) -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVIGIL_BUILD_TESTS=ON \
+	  -DVIGIL_BUILD_EXAMPLES=OFF -DVIGIL_SANITIZE=address,undefined \
+	  -DVIGIL_WARNINGS_AS_ERRORS=$(WERROR) > $(ASAN_DIR)/configure.log 2>&1 \
+	  || (cat $(ASAN_DIR)/configure.log; exit 1)
+	@$(CMAKE) --build $(ASAN_DIR) -j $(JOBS)
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  $(CTEST) --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS)
+
+bench: deps
+	@mkdir -p $(BENCH_DIR)
+	@$(CMAKE) -S . -B $(BENCH_DIR) -DCMAKE_BUILD_TYPE=Release -DVIGIL_BUILD_TESTS=OFF \
+	  -DVIGIL_BUILD_EXAMPLES=OFF -DVIGIL_BUILD_BENCHMARKS=ON > $(BENCH_DIR)/configure.log 2>&1 \
+	  || (cat $(BENCH_DIR)/configure.log; exit 1)
+	@$(CMAKE) --build $(BENCH_DIR) -j $(JOBS)
+	@for b in $(BENCH_DIR)/bench/vigil_bench_*; do echo "== $$b"; $$b $(BENCH_ARGS) || exit 1; done
+
+format:
+	@clang-format -i $(SOURCES)
+
+format-check:
+	@clang-format --dry-run -Werror $(SOURCES)
+
+clean:
+	@rm -rf $(BUILD_DIR) $(ASAN_DIR) $(BENCH_DIR)
