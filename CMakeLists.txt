@@ -20,6 +20,8 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Optional solver back ends: compiled only where their library is found.
+find_package(NLopt 2.7 QUIET CONFIG)
 
 # Flags shared by every target built here (not exported to consumers).
 add_library(vigil_build_flags INTERFACE)
@@ -33,8 +35,10 @@ if(VIGIL_SANITIZE)
 endif()
 
 # ---- the library -------------------------------------------------------------------------------
-# Every translation unit under src/ belongs to the one library target.
+# Every translation unit under src/ belongs to the one library target, except the optional back
+# ends under src/solver/backends/<name>/, added only when their dependency is found.
 file(GLOB_RECURSE VIGIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER VIGIL_SOURCES EXCLUDE REGEX "/src/solver/backends/")
 add_library(vigil ${VIGIL_SOURCES})
 add_library(vigil::vigil ALIAS vigil)
 target_include_directories(vigil PUBLIC
@@ -42,6 +46,12 @@ target_include_directories(vigil PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(vigil PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:vigil_build_flags>)
 target_compile_features(vigil PUBLIC cxx_std_20)
+if(NLopt_FOUND)
+  file(GLOB VIGIL_NLOPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/backends/nlopt/*.cpp)
+  target_sources(vigil PRIVATE ${VIGIL_NLOPT_SOURCES})
+  target_link_libraries(vigil PRIVATE NLopt::nlopt)
+  target_compile_definitions(vigil PUBLIC VIGIL_HAVE_NLOPT=1)
+endif()
 set_target_properties(vigil PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION})
 
 # ---- the command-line tool ---------------------------------------------------------------------
@@ -62,11 +72,13 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vigilConfigVersion.
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vigilConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/vigilConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vigil)
 
+if(VIGIL_BUILD_TESTS)
+  enable_testing()
+endif()
 if(VIGIL_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 if(VIGIL_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(VIGIL_BUILD_BENCHMARKS)

@@ -5,3 +5,11 @@ foreach(src ${VIGIL_EXAMPLES})
   add_executable(vigil_example_${name} ${src})
   target_link_libraries(vigil_example_${name} PRIVATE vigil::vigil vigil_build_flags)
 endforeach()
+
+# Each example checks its own results and exits non-zero when a certified answer is missing.
+if(VIGIL_BUILD_TESTS)
+  foreach(src ${VIGIL_EXAMPLES})
+    get_filename_component(name ${src} NAME_WE)
+    add_test(NAME example_${name} COMMAND vigil_example_${name})
+  endforeach()
+endif()

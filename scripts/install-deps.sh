@@ -9,6 +9,7 @@ packages=(
   cmake             # >= 3.25
   pkg-config
   libeigen3-dev     # kernel linear algebra
+  libnlopt-cxx-dev  # baseline solver back end (SLSQP)
   libgtest-dev      # tests
   libgmock-dev
   libbenchmark-dev  # bench/

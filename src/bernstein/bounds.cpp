@@ -185,8 +185,10 @@ Search bb_minimum(const double* c, int n, double tol, int max_iterations, double
       ws.release(node.slot);
       continue;
     }
+    // Convex when every second difference is ≥ 0 (not all zero: that would be linear, hence
+    // monotone, and was resolved above).
     bool convex = n >= 2;
-    for (int i = 0; convex && i + 2 <= n; ++i) convex = (q[i + 2] - 2.0 * q[i + 1] + q[i]) > 0.0;
+    for (int i = 0; convex && i + 2 <= n; ++i) convex = (q[i + 2] - 2.0 * q[i + 1] + q[i]) >= 0.0;
     if (convex) {
       // f' < 0 at s = 0 and > 0 at s = 1 (not monotone): one interior root. Safeguarded Newton.
       double lo = 0.0, hi = 1.0, s = 0.5, f = 0, f1 = 0, f2 = 0;
@@ -197,7 +199,7 @@ Search bb_minimum(const double* c, int n, double tol, int max_iterations, double
           lo = s;
         else
           hi = s;
-        double next = s - f1 / f2;
+        double next = f2 > 0.0 ? s - f1 / f2 : 0.5 * (lo + hi);
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
         if (std::abs(next - s) <= 4.0 * kEps) {
           s = next;

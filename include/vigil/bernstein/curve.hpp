@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -47,6 +48,14 @@ constexpr int common(int a, int b) {
 [[noreturn]] void throw_invalid(const std::string& message);
 void check_interval(double t0, double tf, const char* who);
 void check_control_points(const double* data, int count, int dim, const char* who);
+
+/// Shortest decimal text that reads back as exactly v, for messages: std::to_string's six fixed
+/// decimals would print a time just outside an interval as its end point.
+inline std::string format_number(double v) {
+  std::array<char, 32> buf;
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), res.ptr);
+}
 
 /// Scratch storage: on the stack for small sizes, on the heap beyond.
 class Scratch {
@@ -177,12 +186,9 @@ class Curve {
 
   /// p at each of the given times; column j is p(times[j]).
   Eigen::Matrix<double, Dim, Eigen::Dynamic> operator()(const Eigen::VectorXd& times) const {
+    // One single-time evaluation per column: its local scratch stays in registers.
     Eigen::Matrix<double, Dim, Eigen::Dynamic> out(Dim, times.size());
-    const int n = degree();
-    detail::Scratch work((n + 1) * Dim);
-    for (Eigen::Index j = 0; j < times.size(); ++j)
-      detail::de_casteljau(cp_.data(), n, Dim, normalised(times[j]), work.data(),
-                           out.col(j).data());
+    for (Eigen::Index j = 0; j < times.size(); ++j) out.col(j) = (*this)(times[j]);
     return out;
   }
 
@@ -265,14 +271,9 @@ class Curve {
     using Out = Curve<Dim, detail::raised(Degree, R)>;
     const int n = degree();
     typename Out::ControlPoints out(Dim, n + R + 1);
-    if constexpr (Degree != Dynamic) {
-      // Fixed degrees: the elevation matrix is built once per (Degree, R) and cached.
-      static const Eigen::Matrix<double, Degree + R + 1, Degree + 1> E =
-          elevation_matrix(Degree, Degree + R);
-      out.noalias() = cp_ * E.transpose();
-    } else {
-      elevate_raw(cp_.data(), Dim, n, n + R, Dim, out.data(), Dim);
-    }
+    // The banded loop over the binomial table (no allocation; fixed degrees keep stack storage):
+    // faster than a cached dense elevation matrix, whose product also multiplies the zeros.
+    elevate_raw(cp_.data(), Dim, n, n + R, Dim, out.data(), Dim);
     return Out(std::move(out), t0_, tf_);
   }
 
@@ -299,9 +300,9 @@ class Curve {
   /// are the same polynomial.
   std::pair<Curve, Curve> split(double t) const {
     if (!(t > t0_ && t < tf_)) {
-      detail::throw_invalid("Curve::split: time " + std::to_string(t) +
-                            " must lie strictly inside (" + std::to_string(t0_) + ", " +
-                            std::to_string(tf_) + ")");
+      detail::throw_invalid("Curve::split: time " + detail::format_number(t) +
+                            " must lie strictly inside (" + detail::format_number(t0_) + ", " +
+                            detail::format_number(tf_) + ")");
     }
     const int n = degree();
     ControlPoints left(Dim, n + 1), right(Dim, n + 1);
@@ -314,9 +315,9 @@ class Curve {
   /// The same polynomial on the sub-interval [a, b] ⊆ [t0, tf], a < b (two subdivisions).
   Curve restrict(double a, double b) const {
     if (!(a >= t0_ && b <= tf_ && a < b)) {
-      detail::throw_invalid("Curve::restrict: interval [" + std::to_string(a) + ", " +
-                            std::to_string(b) + "] must be a non-empty sub-interval of [" +
-                            std::to_string(t0_) + ", " + std::to_string(tf_) + "]");
+      detail::throw_invalid("Curve::restrict: interval [" + detail::format_number(a) + ", " +
+                            detail::format_number(b) + "] must be a non-empty sub-interval of [" +
+                            detail::format_number(t0_) + ", " + detail::format_number(tf_) + "]");
     }
     if (a == t0_ && b == tf_) return *this;
     const int n = degree();
@@ -348,10 +349,9 @@ class Curve {
   }
 
   Curve operator-() const { return Curve(-cp_, t0_, tf_); }
-  Curve& operator*=(double k) {
-    cp_ *= k;
-    return *this;
-  }
+  /// Scales in place; like k * c it throws (and leaves the curve unchanged) when a scaled control
+  /// point is not finite.
+  Curve& operator*=(double k) { return *this = k * *this; }
   friend Curve operator*(double k, const Curve& c) { return Curve(k * c.cp_, c.t0_, c.tf_); }
   friend Curve operator*(const Curve& c, double k) { return Curve(k * c.cp_, c.t0_, c.tf_); }
 

@@ -32,12 +32,19 @@ class RationalCurve {
   /// intervals do not overlap.
   template <int D1, int D2>
   static RationalCurve ratio(const Curve<Dim, D1>& numerator, const Curve<1, D2>& denominator) {
-    const auto al = time_aligned(Curve<Dim, Dynamic>(numerator), Curve<1, Dynamic>(denominator));
-    if (!al)
-      detail::throw_invalid(
-          "RationalCurve::ratio: numerator and denominator intervals do not overlap");
-    const int m = std::max(al->first.degree(), al->second.degree());
-    return RationalCurve(al->first.elevate_to(m), al->second.elevate_to(m));
+    // Aligned by hand: time_aligned() needs one dimension for both curves, and Dim may be > 1.
+    const double lo = std::max(numerator.t0(), denominator.t0());
+    const double hi = std::min(numerator.tf(), denominator.tf());
+    if (!(lo < hi))
+      detail::throw_invalid("RationalCurve::ratio: numerator interval [" +
+                            detail::format_number(numerator.t0()) + ", " +
+                            detail::format_number(numerator.tf()) + "] and denominator interval [" +
+                            detail::format_number(denominator.t0()) + ", " +
+                            detail::format_number(denominator.tf()) + "] do not overlap");
+    const Curve<Dim, Dynamic> f = Curve<Dim, Dynamic>(numerator).restrict(lo, hi);
+    const Curve<1, Dynamic> g = Curve<1, Dynamic>(denominator).restrict(lo, hi);
+    const int m = std::max(f.degree(), g.degree());
+    return RationalCurve(f.elevate_to(m), g.elevate_to(m));
   }
 
   int degree() const { return num_.degree(); }
