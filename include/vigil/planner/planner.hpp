@@ -1,0 +1,125 @@
+#pragma once
+/// \file
+/// The planner of one UAV: builds a flight or monitoring problem from plain values, solves it,
+/// certifies the result, retries, and falls back to a certified safe plan. A failed solve is never
+/// returned as flyable without a certificate that holds.
+///
+/// Retry and fallback chain, in order (each candidate is certified; the first that holds wins):
+///  1. the problem as specified, from the warm start if one is given, else from the problem's own
+///     initial guess — with the main back end, then with the backup back end;
+///  2. flights: the entry angle rotated by ±k·retry_angle_step (k = 1, 2, …) — the paper draws α
+///     at random, so a neighbouring angle is as good a hand-off; monitoring: a cold start when
+///     the first attempt was warm, then the initial guess with the speed regulariser raised;
+///  3. `previous`: the plan the UAV is already flying on this interval (re-certified against the
+///     current broadcasts and prediction) — status kFallbackPrevious;
+///  4. a safe piece: same start state and interval, no end condition and no camera constraint,
+///     cost = acceleration energy + speed regulariser, with every safety constraint — status
+///     kFallbackSafe.
+/// If nothing certifies, the result is kNoSafePlan and carries the least-bad candidate only for
+/// diagnosis (flyable() is false).
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vigil/problems/certificate.hpp"
+#include "vigil/problems/trajectory_problem.hpp"
+#include "vigil/solver/nlp.hpp"
+
+namespace vigil::planner {
+
+using problems::Curve2d;
+
+enum class Backend {
+  kDenseInteriorPoint,  ///< default: vigil's dense primal-dual interior-point method
+  kNloptSlsqp,          ///< baseline: NLopt's SLSQP (when NLopt was found at build time)
+};
+const char* to_string(Backend b);
+
+struct PlannerOptions {
+  problems::FormulationOptions formulation;
+  solver::Options solver;
+  Backend backend = Backend::kDenseInteriorPoint;
+  /// A second back end tried from the same start whenever the first one's result does not
+  /// certify (before the entry angle is changed); nullopt for none. Default: SLSQP, when built.
+  std::optional<Backend> backup_backend = Backend::kNloptSlsqp;
+  /// Solves per plan, retries included, before the fallbacks (≥ 1). Default 5.
+  int max_attempts = 5;
+  /// Rotation of the entry angle between flight retries, rad (> 0). Default π/8.
+  double retry_angle_step = 0.39269908169872414;
+  /// Tolerance of the certificate's certified searches. Default 1e-9.
+  double certificate_tolerance = 1e-9;
+
+  std::optional<std::string> validate() const;
+};
+
+enum class PlanStatus {
+  kSuccess,           ///< the requested piece, solved and certified
+  kFallbackPrevious,  ///< the previously flown plan, re-certified, kept
+  kFallbackSafe,      ///< a certified safe piece without the mission objective
+  kNoSafePlan,        ///< nothing could be certified; not flyable
+  kInvalidInput,      ///< the spec or options were invalid; nothing was solved
+};
+const char* to_string(PlanStatus s);
+
+/// One solver run.
+struct SolveRecord {
+  int attempt = 0;
+  bool fallback = false;  ///< the safe-piece problem
+  Backend backend = Backend::kDenseInteriorPoint;
+  solver::Status status = solver::Status::kInvalidProblem;
+  bool certified = false;
+  int iterations = 0;
+  int evaluations = 0;
+  double wall_time = 0.0;    ///< s, solver only
+  double entry_angle = 0.0;  ///< rad (flights)
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kInvalidInput;
+  std::string message;
+  Curve2d trajectory;
+  problems::Certificate certificate;
+  double cost = 0.0;         ///< objective of the returned piece (0 for a kept previous plan)
+  int iterations = 0;        ///< summed over every solve
+  int evaluations = 0;       ///< function evaluations, summed
+  double wall_time = 0.0;    ///< s, everything: building, solving, certifying
+  double entry_angle = 0.0;  ///< rad, of the returned flight
+  std::vector<SolveRecord> solves;
+
+  bool flyable() const {
+    return status == PlanStatus::kSuccess || status == PlanStatus::kFallbackPrevious ||
+           status == PlanStatus::kFallbackSafe;
+  }
+};
+
+/// Plans pieces for one UAV. Holds solver workspaces, so reuse one Planner per UAV (not
+/// thread-safe).
+class Planner {
+ public:
+  explicit Planner(PlannerOptions options = {});
+  ~Planner();
+  Planner(Planner&&) noexcept;
+  Planner& operator=(Planner&&) noexcept;
+
+  const PlannerOptions& options() const { return options_; }
+
+  /// Problem 3.1. `warm_start`: a previous plan on [spec.start.time, spec.tf] of the formulation's
+  /// degree (e.g. the piece being replanned, restricted). `previous`: the plan currently flown on
+  /// this interval, kept if it still certifies and nothing better does.
+  PlanResult plan_flight(const problems::FlightSpec& spec,
+                         const std::optional<Curve2d>& warm_start = {},
+                         const std::optional<Curve2d>& previous = {});
+  /// Problem 3.2 (same arguments).
+  PlanResult plan_monitoring(const problems::MonitoringSpec& spec,
+                             const std::optional<Curve2d>& warm_start = {},
+                             const std::optional<Curve2d>& previous = {});
+
+ private:
+  struct Impl;
+  PlannerOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vigil::planner

@@ -1,0 +1,193 @@
+#pragma once
+/// \file
+/// The flight and monitoring trajectory problems of the paper (Problems 3.1 and 3.2, transcribed
+/// as in Sect. 3.2) as small dense NLPs behind vigil's solver interface.
+///
+/// Transcription. The trajectory is a 2-D Bernstein polynomial of degree n on [t0, tf] (Eq. 13).
+/// The first three control points are fixed by the start state (position, velocity and
+/// acceleration, hence speed, heading and turn rate of Eq. 19 — and a replan continues the flown
+/// piece exactly, C²). A flight also fixes its end: the last two control points put the UAV on the
+/// outer circle at the entry angle α, facing the predicted target at the monitoring speed, and the
+/// third-last is constrained to a line so that the end turn rate equals the line-of-sight rate.
+/// The remaining control points are the decision vector x.
+///
+/// Constraints (Eqs. 20–23, and the camera cone of the monitoring problem) are imposed on the
+/// Bernstein coefficients of polynomials that are quadratic in x, each on `pieces` equal
+/// sub-intervals (de Casteljau subdivision) to reduce the conservatism of the convex hull:
+///   speed      v_min² ≤ ‖ṗ‖² ≤ v_max²                      (degree 2n−2)
+///   turn rate  −ω_max‖ṗ‖² ≤ ṗ × p̈ ≤ ω_max‖ṗ‖²             (degree 2n−2; no ratio)
+///   no-fly     ‖p − E[p_T]‖² ≥ R_T²                          (Eq. 23)
+///   separation ‖p − p_j‖² ≥ D_s² for every broadcast p_j overlapping in time (Eq. 22)
+///   camera     |d × ṗ| ≤ tan β · (d · ṗ), d = E[p_T] − p    (monitoring only; implies d·ṗ ≥ 0)
+/// Coefficients that do not depend on x (fixed by the boundary conditions) are not passed to the
+/// solver; if one of them is negative the problem is infeasible from its start state, which
+/// `start_violations()` reports.
+///
+/// Costs. Flight: the acceleration energy ∫‖p̈‖² dt (the ends are hard, so this only chooses the
+/// smoothest feasible path; it is quadratic, hence well-posed). Monitoring: Eq. 18's misalignment
+/// ∫ (d × ṗ)² dt normalised by (R_O v_m)², plus a speed regulariser ∫ (‖ṗ‖² − v_m²)² dt / v_m⁴ and
+/// a small acceleration energy, with the camera cone as a hard constraint (so facing away is
+/// infeasible, not free).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vigil/bernstein/curve.hpp"
+#include "vigil/problems/quadratic.hpp"
+#include "vigil/problems/state.hpp"
+#include "vigil/solver/nlp.hpp"
+
+namespace vigil::problems {
+
+using bernstein::Curve2d;
+
+/// Formulation choices shared by both problems.
+struct FormulationOptions {
+  /// Degree n of each trajectory piece (≥ 6 for a flight: 3 start + 3 end control points and at
+  /// least one free). Default 10: the flight then has 11 free scalars, the monitoring piece 16.
+  int degree = 10;
+  /// Equal sub-intervals on which each constraint's coefficients are imposed (≥ 1). More pieces:
+  /// less conservatism, more constraints. Default 4.
+  int pieces = 4;
+  /// Safety back-off: every bound is tightened by this fraction (≥ 0, < 0.1) of its scale so that
+  /// a solution accurate to the solver's constraint tolerance still certifies. Default 1e-6.
+  double backoff = 1e-6;
+
+  std::optional<std::string> validate() const;
+};
+
+/// What the solver sees of another UAV: its broadcast trajectory piece.
+struct Broadcast {
+  int uav = -1;
+  Curve2d trajectory;
+};
+
+/// Problem 3.1: from `start` (at start.time = t0) to the outer circle at tf.
+struct FlightSpec {
+  UavState start;
+  double tf = 0.0;           ///< hand-off time t_j, s (> t0)
+  Curve2d target;            ///< E[p_T(t0, t)], must cover [t0, tf]
+  double entry_angle = 0.0;  ///< α_r, rad: the UAV ends at E − R_O (cos α, sin α), heading α
+  double outer_radius = 75.0;     ///< R_O, m
+  double no_fly_radius = 5.0;     ///< R_T, m
+  double monitoring_speed = 3.0;  ///< v_m, m/s: the speed at the hand-off
+  Limits limits;
+  std::vector<Broadcast> others;
+
+  std::optional<std::string> validate() const;
+};
+
+/// Problem 3.2: keep the target in view from `start` until tf = t_j + T_Δ.
+struct MonitoringSpec {
+  UavState start;
+  double tf = 0.0;                    ///< end of the monitoring window, s
+  Curve2d target;                     ///< E[p_T(t0, t)], must cover [t0, tf]
+  double camera_half_angle = 0.1745;  ///< β, rad, in (0, π/2)
+  double outer_radius = 75.0;         ///< R_O, m (normalises the line-of-sight cost)
+  double no_fly_radius = 5.0;         ///< R_T, m
+  double monitoring_speed = 3.0;      ///< v_m, m/s (speed regulariser)
+  Limits limits;
+  std::vector<Broadcast> others;
+  /// false: no camera constraint and no line-of-sight cost — a piece that only has to be safe
+  /// (the planner's fallback).
+  bool keep_in_view = true;
+  /// Cost weights: line of sight (Eq. 18, normalised), speed regulariser, acceleration energy.
+  double weight_line_of_sight = 1.0;
+  double weight_speed = 0.1;
+  double weight_acceleration = 0.01;
+
+  std::optional<std::string> validate() const;
+};
+
+enum class ConstraintKind { kSpeedMin, kSpeedMax, kTurnRate, kNoFly, kSeparation, kCamera };
+const char* to_string(ConstraintKind k);
+
+/// A contiguous range of the constraint vector and what it stands for.
+struct ConstraintBlock {
+  ConstraintKind kind;
+  int first = 0;
+  int count = 0;
+  int other = -1;  ///< index into the spec's `others` for kSeparation
+};
+
+/// A fixed (x-independent) coefficient that is negative: the start state already violates it.
+struct StartViolation {
+  ConstraintKind kind;
+  int other = -1;
+  double value = 0.0;  ///< the (scaled) coefficient, < 0
+};
+
+/// An NLP for one trajectory piece (see the file comment). Immutable problem data plus a mutable
+/// workspace: evaluation allocates nothing.
+class TrajectoryProblem final : public solver::Problem {
+ public:
+  int num_variables() const override { return nx_; }
+  int num_constraints() const override { return constraints_.size(); }
+
+  double objective(const solver::ConstVectorRef& x) override;
+  double objective_gradient(const solver::ConstVectorRef& x, solver::VectorRef gradient) override;
+  void constraints(const solver::ConstVectorRef& x, solver::VectorRef values) override;
+  void constraints_jacobian(const solver::ConstVectorRef& x, solver::VectorRef values,
+                            solver::MatrixRef jacobian) override;
+  bool lagrangian_hessian(const solver::ConstVectorRef& x, double sigma,
+                          const solver::ConstVectorRef& weights_c,
+                          const solver::ConstVectorRef& weights_h,
+                          solver::MatrixRef hessian) override;
+
+  /// The trajectory whose free control points are x.
+  Curve2d trajectory(const Eigen::Ref<const Vector>& x) const;
+  /// The decision vector that reproduces `reference`'s free control points (for a flight, the
+  /// end-line parameter is projected); `reference` must be of this problem's degree and interval.
+  Vector decision_from(const Curve2d& reference) const;
+  /// The decision vector whose trajectory fits the points (columns) at the given times best in
+  /// the least-squares sense.
+  Vector decision_fitting(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points) const;
+  /// A start point: for a flight, the least-squares fit of the shortest Dubins path between the
+  /// fixed start and end poses flown at constant speed; for a monitoring piece, the start state
+  /// continued with constant acceleration.
+  const Vector& initial_guess() const { return initial_; }
+
+  int degree() const { return degree_; }
+  double t0() const { return t0_; }
+  double tf() const { return tf_; }
+  const std::vector<ConstraintBlock>& blocks() const { return blocks_; }
+  /// Every constraint as one family (for diagnostics and tests).
+  const QuadraticFamily& constraint_family() const { return constraints_; }
+  const std::vector<StartViolation>& start_violations() const { return start_violations_; }
+
+ private:
+  friend class ProblemBuilder;
+  TrajectoryProblem() = default;
+  void finalise();
+
+  struct SquaredTerm {
+    QuadraticFamily residual;  // r(x), K functions
+    Matrix gram;               // K × K, weight included: cost += rᵀ G r
+  };
+
+  int degree_ = 0;
+  double t0_ = 0.0, tf_ = 1.0;
+  int nx_ = 0;
+  AffinePolynomial px_, py_;
+  QuadraticFamily constraints_;
+  std::vector<ConstraintBlock> blocks_;
+  std::vector<StartViolation> start_violations_;
+  Matrix quadratic_cost_;  // x̃ᵀ Q x̃, symmetric (nx+1) × (nx+1)
+  std::vector<SquaredTerm> squared_;
+  Vector initial_;
+
+  // workspace
+  Vector xt_, qx_, r_, gr_;
+  Matrix jr_, gj_;
+};
+
+/// Builds Problem 3.1. Throws std::invalid_argument with the spec's validate() message, or when
+/// the target prediction does not cover [t0, tf].
+TrajectoryProblem make_flight_problem(const FlightSpec& spec,
+                                      const FormulationOptions& options = {});
+/// Builds Problem 3.2 (same failure modes).
+TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
+                                          const FormulationOptions& options = {});
+
+}  // namespace vigil::problems

@@ -1,0 +1,386 @@
+#include "vigil/planner/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "vigil/solver/dense_interior_point.hpp"
+#include "vigil/solver/nlopt_slsqp.hpp"
+
+namespace vigil::planner {
+
+using problems::Certificate;
+using problems::CertificateSpec;
+using problems::FlightSpec;
+using problems::MonitoringSpec;
+using problems::TrajectoryProblem;
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+CertificateSpec certificate_spec(const problems::Limits& limits, const Curve2d& target,
+                                 double no_fly_radius, std::optional<double> camera,
+                                 const std::vector<problems::Broadcast>& others, double tolerance) {
+  CertificateSpec c;
+  c.limits = limits;
+  c.target = target;
+  c.no_fly_radius = no_fly_radius;
+  c.camera_half_angle = camera;
+  c.others = others;
+  c.tolerance = tolerance;
+  return c;
+}
+
+/// Candidate ordering when nothing certifies: the one whose tightest check fails least.
+double badness(const Certificate& c) {
+  const auto* t = c.tightest();
+  return t ? -t->margin : 0.0;
+}
+
+}  // namespace
+
+const char* to_string(Backend b) {
+  switch (b) {
+    case Backend::kDenseInteriorPoint:
+      return "dense-interior-point";
+    case Backend::kNloptSlsqp:
+      return "nlopt-slsqp";
+  }
+  return "unknown";
+}
+
+const char* to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kSuccess:
+      return "success";
+    case PlanStatus::kFallbackPrevious:
+      return "fallback_previous";
+    case PlanStatus::kFallbackSafe:
+      return "fallback_safe";
+    case PlanStatus::kNoSafePlan:
+      return "no_safe_plan";
+    case PlanStatus::kInvalidInput:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+std::optional<std::string> PlannerOptions::validate() const {
+  if (auto why = formulation.validate()) return why;
+  if (auto why = solver.validate()) return why;
+  if (max_attempts < 1)
+    return "PlannerOptions.max_attempts = " + std::to_string(max_attempts) + " must be >= 1";
+  if (!(retry_angle_step > 0.0) || !std::isfinite(retry_angle_step))
+    return "PlannerOptions.retry_angle_step = " + num(retry_angle_step) +
+           " rad must be finite and > 0";
+  if (!(certificate_tolerance > 0.0) || !std::isfinite(certificate_tolerance))
+    return "PlannerOptions.certificate_tolerance = " + num(certificate_tolerance) +
+           " must be finite and > 0";
+  if (backend == Backend::kNloptSlsqp && !solver::NloptSlsqp::available())
+    return "PlannerOptions.backend = nlopt-slsqp, but vigil was built without NLopt";
+  return std::nullopt;
+}
+
+struct Planner::Impl {
+  std::unique_ptr<solver::Solver> main, backup;
+  Backend main_kind = Backend::kDenseInteriorPoint, backup_kind = Backend::kDenseInteriorPoint;
+  solver::Result result;
+
+  struct Candidate {
+    Curve2d trajectory;
+    Certificate certificate;
+    double cost = 0.0;
+    double entry_angle = 0.0;
+  };
+
+  /// Solves one problem from x0 with the main back end, then (if that does not certify) the
+  /// backup; certifies and records each. Returns the last candidate (certified or not).
+  Candidate run(TrajectoryProblem& problem, const Eigen::VectorXd& x0, const CertificateSpec& cspec,
+                int attempt, bool fallback, double entry_angle, PlanResult& out) {
+    Candidate c =
+        run_with(*main, main_kind, problem, x0, cspec, attempt, fallback, entry_angle, out);
+    if (c.certificate.holds || !backup) return c;
+    return run_with(*backup, backup_kind, problem, x0, cspec, attempt, fallback, entry_angle, out);
+  }
+
+  Candidate run_with(solver::Solver& solver, Backend kind, TrajectoryProblem& problem,
+                     const Eigen::VectorXd& x0, const CertificateSpec& cspec, int attempt,
+                     bool fallback, double entry_angle, PlanResult& out) {
+    solver.solve(problem, x0, nullptr, result);
+    SolveRecord rec;
+    rec.backend = kind;
+    rec.attempt = attempt;
+    rec.fallback = fallback;
+    rec.status = result.status;
+    rec.iterations = result.iterations;
+    rec.evaluations = result.function_evaluations;
+    rec.wall_time = result.wall_time;
+    rec.entry_angle = entry_angle;
+    out.iterations += result.iterations;
+    out.evaluations += result.function_evaluations;
+    Candidate c;
+    c.entry_angle = entry_angle;
+    c.cost = result.objective;
+    if (result.x.size() == problem.num_variables() && result.x.allFinite()) {
+      c.trajectory = problem.trajectory(result.x);
+      // Every solver outcome is certified: a converged point may still violate the exact
+      // constraints (tolerances), and an unconverged one may happen to satisfy them all.
+      c.certificate = problems::certify(c.trajectory, cspec);
+    } else {
+      c.certificate.holds = false;
+    }
+    // Safety and the hand-off are in the certificate and the parametrisation; an unconverged but
+    // certified point is a valid (if not optimal) plan.
+    rec.certified = c.certificate.holds;
+    out.solves.push_back(rec);
+    return c;
+  }
+};
+
+namespace {
+std::unique_ptr<solver::Solver> make_solver(Backend b, const solver::Options& o) {
+  if (b == Backend::kNloptSlsqp && solver::NloptSlsqp::available())
+    return std::make_unique<solver::NloptSlsqp>(o);
+  return std::make_unique<solver::DenseInteriorPoint>(o);
+}
+}  // namespace
+
+Planner::Planner(PlannerOptions options)
+    : options_(std::move(options)), impl_(std::make_unique<Impl>()) {
+  // An unavailable back end is reported by validate() on every plan; build something anyway.
+  impl_->main_kind = options_.backend;
+  impl_->main = make_solver(options_.backend, options_.solver);
+  if (options_.backup_backend && *options_.backup_backend != options_.backend &&
+      (*options_.backup_backend != Backend::kNloptSlsqp || solver::NloptSlsqp::available())) {
+    impl_->backup_kind = *options_.backup_backend;
+    impl_->backup = make_solver(*options_.backup_backend, options_.solver);
+  }
+}
+Planner::~Planner() = default;
+Planner::Planner(Planner&&) noexcept = default;
+Planner& Planner::operator=(Planner&&) noexcept = default;
+
+namespace {
+
+/// The safe piece of the fallback chain: same start and interval, no objective but smoothness.
+MonitoringSpec safe_spec(const problems::UavState& start, double tf, const Curve2d& target,
+                         double no_fly_radius, const problems::Limits& limits,
+                         const std::vector<problems::Broadcast>& others) {
+  MonitoringSpec s;
+  s.start = start;
+  s.tf = tf;
+  s.target = target;
+  s.no_fly_radius = no_fly_radius;
+  s.limits = limits;
+  s.others = others;
+  s.keep_in_view = false;
+  s.monitoring_speed = std::clamp(start.speed(), limits.speed_min, limits.speed_max);
+  s.weight_speed = 1.0;
+  s.weight_acceleration = 0.1;
+  return s;
+}
+
+}  // namespace
+
+PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curve2d>& warm_start,
+                                const std::optional<Curve2d>& previous) {
+  const auto t_start = std::chrono::steady_clock::now();
+  PlanResult out;
+  if (auto why = options_.validate()) {
+    out.message = *why;
+    return out;
+  }
+  if (auto why = spec.validate()) {
+    out.message = *why;
+    return out;
+  }
+  const CertificateSpec cspec =
+      certificate_spec(spec.limits, spec.target, spec.no_fly_radius, std::nullopt, spec.others,
+                       options_.certificate_tolerance);
+  std::optional<Impl::Candidate> best;
+  auto consider = [&](Impl::Candidate c) {
+    if (!best || badness(c.certificate) < badness(best->certificate)) best = std::move(c);
+  };
+  for (int attempt = 0; attempt < options_.max_attempts; ++attempt) {
+    // α, α + δ, α − δ, α + 2δ, …
+    const int k = (attempt + 1) / 2;
+    const double alpha =
+        spec.entry_angle + (attempt % 2 == 1 ? 1 : -1) * k * options_.retry_angle_step;
+    FlightSpec s = spec;
+    s.entry_angle = alpha;
+    TrajectoryProblem problem = problems::make_flight_problem(s, options_.formulation);
+    if (!problem.start_violations().empty()) {
+      const auto& v = problem.start_violations().front();
+      out.message = std::string("start state violates ") + problems::to_string(v.kind) + "; ";
+      break;  // no entry angle changes the start
+    }
+    Eigen::VectorXd x0 = problem.initial_guess();
+    if (attempt == 0 && warm_start && warm_start->degree() == problem.degree())
+      x0 = problem.decision_from(*warm_start);
+    Impl::Candidate c = impl_->run(problem, x0, cspec, attempt, false, alpha, out);
+    if (out.solves.back().certified) {
+      out.status = PlanStatus::kSuccess;
+      out.trajectory = std::move(c.trajectory);
+      out.certificate = std::move(c.certificate);
+      out.cost = c.cost;
+      out.entry_angle = alpha;
+      out.message =
+          attempt == 0 ? "" : "entry angle rotated by " + num(alpha - spec.entry_angle) + " rad";
+      out.wall_time = seconds_since(t_start);
+      return out;
+    }
+    consider(std::move(c));
+  }
+  // Fallbacks.
+  if (previous) {
+    Certificate cert = problems::certify(*previous, cspec);
+    if (cert.holds) {
+      out.status = PlanStatus::kFallbackPrevious;
+      out.trajectory = *previous;
+      out.certificate = std::move(cert);
+      out.message += "no certified flight; kept the previous plan";
+      out.wall_time = seconds_since(t_start);
+      return out;
+    }
+  }
+  {
+    const MonitoringSpec ss =
+        safe_spec(spec.start, spec.tf, spec.target, spec.no_fly_radius, spec.limits, spec.others);
+    TrajectoryProblem problem = problems::make_monitoring_problem(ss, options_.formulation);
+    if (problem.start_violations().empty()) {
+      Impl::Candidate c = impl_->run(problem, problem.initial_guess(), cspec, options_.max_attempts,
+                                     true, spec.entry_angle, out);
+      if (out.solves.back().certified) {
+        out.status = PlanStatus::kFallbackSafe;
+        out.trajectory = std::move(c.trajectory);
+        out.certificate = std::move(c.certificate);
+        out.cost = c.cost;
+        out.message += "no certified flight to the circle; flying a certified safe piece";
+        out.wall_time = seconds_since(t_start);
+        return out;
+      }
+      consider(std::move(c));
+    }
+  }
+  out.status = PlanStatus::kNoSafePlan;
+  if (best) {
+    out.trajectory = std::move(best->trajectory);
+    out.certificate = std::move(best->certificate);
+    out.entry_angle = best->entry_angle;
+    out.message += "nothing certified; least-bad candidate: " + out.certificate.failures();
+  } else {
+    out.message += "nothing certified";
+  }
+  out.wall_time = seconds_since(t_start);
+  return out;
+}
+
+PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
+                                    const std::optional<Curve2d>& warm_start,
+                                    const std::optional<Curve2d>& previous) {
+  const auto t_start = std::chrono::steady_clock::now();
+  PlanResult out;
+  if (auto why = options_.validate()) {
+    out.message = *why;
+    return out;
+  }
+  if (auto why = spec.validate()) {
+    out.message = *why;
+    return out;
+  }
+  const CertificateSpec cspec = certificate_spec(
+      spec.limits, spec.target, spec.no_fly_radius,
+      spec.keep_in_view ? std::optional<double>(spec.camera_half_angle) : std::nullopt, spec.others,
+      options_.certificate_tolerance);
+  std::optional<Impl::Candidate> best;
+  auto consider = [&](Impl::Candidate c) {
+    if (!best || badness(c.certificate) < badness(best->certificate)) best = std::move(c);
+  };
+  TrajectoryProblem problem = problems::make_monitoring_problem(spec, options_.formulation);
+  if (problem.start_violations().empty()) {
+    for (int attempt = 0; attempt < options_.max_attempts; ++attempt) {
+      Eigen::VectorXd x0 = problem.initial_guess();
+      if (attempt == 0 && warm_start && warm_start->degree() == problem.degree()) {
+        x0 = problem.decision_from(*warm_start);
+      } else if (attempt >= (warm_start ? 2 : 1)) {
+        // Later attempts: the initial guess with a raised speed regulariser.
+        MonitoringSpec s = spec;
+        s.weight_speed = spec.weight_speed * std::pow(10.0, attempt);
+        problem = problems::make_monitoring_problem(s, options_.formulation);
+        x0 = problem.initial_guess();
+      }
+      Impl::Candidate c = impl_->run(problem, x0, cspec, attempt, false, 0.0, out);
+      if (out.solves.back().certified) {
+        out.status = PlanStatus::kSuccess;
+        out.trajectory = std::move(c.trajectory);
+        out.certificate = std::move(c.certificate);
+        out.cost = c.cost;
+        out.wall_time = seconds_since(t_start);
+        return out;
+      }
+      consider(std::move(c));
+    }
+  } else {
+    const auto& v = problem.start_violations().front();
+    out.message = std::string("start state violates ") + problems::to_string(v.kind) + "; ";
+  }
+  if (previous) {
+    Certificate cert = problems::certify(*previous, cspec);
+    if (cert.holds) {
+      out.status = PlanStatus::kFallbackPrevious;
+      out.trajectory = *previous;
+      out.certificate = std::move(cert);
+      out.message += "no certified monitoring piece; kept the previous plan";
+      out.wall_time = seconds_since(t_start);
+      return out;
+    }
+  }
+  {
+    const MonitoringSpec ss =
+        safe_spec(spec.start, spec.tf, spec.target, spec.no_fly_radius, spec.limits, spec.others);
+    const CertificateSpec safe_cspec =
+        certificate_spec(spec.limits, spec.target, spec.no_fly_radius, std::nullopt, spec.others,
+                         options_.certificate_tolerance);
+    TrajectoryProblem safe = problems::make_monitoring_problem(ss, options_.formulation);
+    if (safe.start_violations().empty()) {
+      Impl::Candidate c =
+          impl_->run(safe, safe.initial_guess(), safe_cspec, options_.max_attempts, true, 0.0, out);
+      if (out.solves.back().certified) {
+        out.status = PlanStatus::kFallbackSafe;
+        out.trajectory = std::move(c.trajectory);
+        out.certificate = std::move(c.certificate);
+        out.cost = c.cost;
+        out.message +=
+            "no certified monitoring piece; flying a certified safe piece (target may leave the "
+            "view)";
+        out.wall_time = seconds_since(t_start);
+        return out;
+      }
+      consider(std::move(c));
+    }
+  }
+  out.status = PlanStatus::kNoSafePlan;
+  if (best) {
+    out.trajectory = std::move(best->trajectory);
+    out.certificate = std::move(best->certificate);
+    out.message += "nothing certified; least-bad candidate: " + out.certificate.failures();
+  } else {
+    out.message += "nothing certified";
+  }
+  out.wall_time = seconds_since(t_start);
+  return out;
+}
+
+}  // namespace vigil::planner

@@ -1,0 +1,595 @@
+#include "vigil/problems/trajectory_problem.hpp"
+
+#include <Eigen/QR>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "vigil/problems/dubins.hpp"
+
+namespace vigil::problems {
+
+namespace bz = vigil::bernstein;
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+Eigen::Vector2d perp(const Eigen::Vector2d& u) {
+  return {-u.y(), u.x()};
+}
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+std::optional<std::string> check_common(const UavState& start, double tf, const Curve2d& target,
+                                        const Limits& limits, double no_fly_radius,
+                                        double monitoring_speed, const char* who) {
+  if (auto why = limits.validate()) return std::string(who) + ".limits: " + *why;
+  const std::string w(who);
+  if (!start.position.allFinite() || !start.velocity.allFinite() ||
+      !start.acceleration.allFinite() || !std::isfinite(start.time))
+    return w + ".start: state must be finite";
+  if (!(start.velocity.norm() > 0.0))
+    return w + ".start.velocity: speed " + num(start.velocity.norm()) +
+           " m/s must be > 0 (heading undefined)";
+  if (!std::isfinite(tf) || !(tf > start.time))
+    return w + ".tf = " + num(tf) + " s must be finite and > start.time = " + num(start.time) +
+           " s";
+  if (!(target.t0() <= start.time && target.tf() >= tf))
+    return w + ".target: prediction covers [" + num(target.t0()) + ", " + num(target.tf()) +
+           "] s, which must contain [" + num(start.time) + ", " + num(tf) + "] s";
+  if (!(no_fly_radius >= 0.0) || !std::isfinite(no_fly_radius))
+    return w + ".no_fly_radius = " + num(no_fly_radius) + " m must be finite and >= 0";
+  if (!(monitoring_speed >= limits.speed_min && monitoring_speed <= limits.speed_max))
+    return w + ".monitoring_speed = " + num(monitoring_speed) +
+           " m/s must lie in [speed_min, speed_max] = [" + num(limits.speed_min) + ", " +
+           num(limits.speed_max) + "] m/s";
+  return std::nullopt;
+}
+
+}  // namespace
+
+const char* to_string(ConstraintKind k) {
+  switch (k) {
+    case ConstraintKind::kSpeedMin:
+      return "speed_min";
+    case ConstraintKind::kSpeedMax:
+      return "speed_max";
+    case ConstraintKind::kTurnRate:
+      return "turn_rate";
+    case ConstraintKind::kNoFly:
+      return "no_fly";
+    case ConstraintKind::kSeparation:
+      return "separation";
+    case ConstraintKind::kCamera:
+      return "camera";
+  }
+  return "unknown";
+}
+
+std::optional<std::string> FormulationOptions::validate() const {
+  if (degree < 3 || degree > 40)
+    return "FormulationOptions.degree = " + std::to_string(degree) + " must lie in [3, 40]";
+  if (pieces < 1 || pieces > 64)
+    return "FormulationOptions.pieces = " + std::to_string(pieces) + " must lie in [1, 64]";
+  if (!(backoff >= 0.0 && backoff < 0.1))
+    return "FormulationOptions.backoff = " + num(backoff) + " must lie in [0, 0.1)";
+  return std::nullopt;
+}
+
+std::optional<std::string> FlightSpec::validate() const {
+  if (auto why =
+          check_common(start, tf, target, limits, no_fly_radius, monitoring_speed, "FlightSpec"))
+    return why;
+  if (!std::isfinite(entry_angle))
+    return "FlightSpec.entry_angle = " + num(entry_angle) + " rad must be finite";
+  if (!(outer_radius > no_fly_radius) || !std::isfinite(outer_radius))
+    return "FlightSpec.outer_radius = " + num(outer_radius) +
+           " m must be finite and > no_fly_radius = " + num(no_fly_radius) + " m";
+  return std::nullopt;
+}
+
+std::optional<std::string> MonitoringSpec::validate() const {
+  if (auto why = check_common(start, tf, target, limits, no_fly_radius, monitoring_speed,
+                              "MonitoringSpec"))
+    return why;
+  if (!(camera_half_angle > 0.0 && camera_half_angle < 1.5707963267948966))
+    return "MonitoringSpec.camera_half_angle = " + num(camera_half_angle) +
+           " rad must lie in (0, pi/2)";
+  if (!(outer_radius > 0.0) || !std::isfinite(outer_radius))
+    return "MonitoringSpec.outer_radius = " + num(outer_radius) + " m must be finite and > 0";
+  for (double w : {weight_line_of_sight, weight_speed, weight_acceleration})
+    if (!(w >= 0.0) || !std::isfinite(w))
+      return "MonitoringSpec: cost weights must be finite and >= 0, got " + num(w);
+  if ((keep_in_view ? weight_line_of_sight : 0.0) + weight_speed + weight_acceleration <= 0.0)
+    return "MonitoringSpec: at least one cost weight must be > 0";
+  return std::nullopt;
+}
+
+// ---- building ----------------------------------------------------------------------------------
+
+class ProblemBuilder {
+ public:
+  ProblemBuilder(const FormulationOptions& options, const UavState& start, double tf,
+                 const Limits& limits)
+      : opt_(options), start_(start), limits_(limits) {
+    if (auto why = options.validate()) throw std::invalid_argument(*why);
+    p_.degree_ = options.degree;
+    p_.t0_ = start.time;
+    p_.tf_ = tf;
+  }
+
+  /// Lays out the control points: fixed start (c0, c1, c2); for a flight also the fixed end and
+  /// the end-line parameter; every other control point free.
+  void layout(const std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& end_state,
+              double end_turn_rate) {
+    const int n = p_.degree_;
+    const double T = p_.tf_ - p_.t0_;
+    flight_ = end_state.has_value();
+    const int last_free = flight_ ? n - 3 : n;
+    nfree_points_ = last_free - 2;
+    if (nfree_points_ < 1)
+      throw std::invalid_argument(
+          "FormulationOptions.degree = " + std::to_string(n) +
+          " leaves no free control point (need >= " + std::to_string(flight_ ? 6 : 3) + ")");
+    const int nx = 2 * nfree_points_ + (flight_ ? 1 : 0);
+    p_.nx_ = nx;
+    Matrix ax = Matrix::Zero(nx + 1, n + 1), ay = Matrix::Zero(nx + 1, n + 1);
+    auto fix = [&](int k, const Eigen::Vector2d& c) {
+      ax(nx, k) = c.x();
+      ay(nx, k) = c.y();
+    };
+    const Eigen::Vector2d c0 = start_.position;
+    const Eigen::Vector2d c1 = c0 + start_.velocity * T / n;
+    const Eigen::Vector2d c2 = start_.acceleration * T * T / (n * (n - 1.0)) + 2.0 * c1 - c0;
+    fix(0, c0);
+    fix(1, c1);
+    fix(2, c2);
+    for (int j = 0; j < nfree_points_; ++j) {
+      ax(2 * j, 3 + j) = 1.0;
+      ay(2 * j + 1, 3 + j) = 1.0;
+    }
+    if (flight_) {
+      const Eigen::Vector2d e = end_state->first, v = end_state->second;
+      const double vm = v.norm();
+      u_ = v / vm;
+      const Eigen::Vector2d cn1 = e - v * T / n;
+      fix(n, e);
+      fix(n - 1, cn1);
+      // c_{n−2} = c_{n−1} − μ u + κ u⊥: ṗ(tf) × p̈(tf) = vm · n(n−1)/T² · κ, so κ sets ω(tf).
+      const double kappa = end_turn_rate * vm * T * T / (n * (n - 1.0));
+      const Eigen::Vector2d base = cn1 + kappa * perp(u_);
+      ax(nx, n - 2) = base.x();
+      ay(nx, n - 2) = base.y();
+      ax(nx - 1, n - 2) = -u_.x();
+      ay(nx - 1, n - 2) = -u_.y();
+      end_base_ = base;
+    }
+    p_.px_ = AffinePolynomial(std::move(ax), p_.t0_, p_.tf_);
+    p_.py_ = AffinePolynomial(std::move(ay), p_.t0_, p_.tf_);
+    p_.constraints_ = QuadraticFamily(nx);
+    p_.quadratic_cost_ = Matrix::Zero(nx + 1, nx + 1);
+  }
+
+  /// Speed and turn-rate coefficients on each piece.
+  void add_dynamics() {
+    const double vmin2 = limits_.speed_min * limits_.speed_min;
+    const double vmax2 = limits_.speed_max * limits_.speed_max;
+    const double wmax = limits_.turn_rate_max;
+    const double b = opt_.backoff;
+    for (const auto& [a, bnd] : pieces(p_.t0_, p_.tf_)) {
+      const AffinePolynomial x = p_.px_.restrict(a, bnd), y = p_.py_.restrict(a, bnd);
+      const AffinePolynomial vx = x.derivative(), vy = y.derivative();
+      const int m = vx.degree();
+      const AffinePolynomial ax = vx.derivative().elevate_to(m), ay = vy.derivative().elevate_to(m);
+      const QuadraticFamily s = QuadraticFamily::sum_of_products({{vx, vx}, {vy, vy}});
+      QuadraticFamily lo = s;
+      lo.add_constant(-vmin2 * (1.0 + b));
+      lo *= 1.0 / vmax2;
+      add(ConstraintKind::kSpeedMin, lo);
+      QuadraticFamily hi = s;
+      hi *= -1.0;
+      hi.add_constant(vmax2 * (1.0 - b));
+      hi *= 1.0 / vmax2;
+      add(ConstraintKind::kSpeedMax, hi);
+      QuadraticFamily cr = QuadraticFamily::product(vx, ay);
+      QuadraticFamily cr2 = QuadraticFamily::product(vy, ax);
+      cr2 *= -1.0;
+      cr += cr2;  // ṗ × p̈
+      const double scale = 1.0 / (wmax * vmax2);
+      for (double sign : {1.0, -1.0}) {
+        QuadraticFamily t = s;
+        t *= wmax * (1.0 - b);
+        QuadraticFamily c = cr;
+        c *= -sign;
+        t += c;
+        t *= scale;
+        add(ConstraintKind::kTurnRate, t);
+      }
+    }
+  }
+
+  /// ‖p − q‖² ≥ r² on the overlap of [t0, tf] with q's interval.
+  void add_clearance(ConstraintKind kind, const Curve2d& q, double radius, int other) {
+    const double lo = std::max(p_.t0_, q.t0()), hi = std::min(p_.tf_, q.tf());
+    if (!(lo < hi) || radius <= 0.0) return;
+    const double r2 = radius * radius;
+    for (const auto& [a, b] : pieces(lo, hi)) {
+      const AffinePolynomial x = p_.px_.restrict(a, b), y = p_.py_.restrict(a, b);
+      const Curve2d qr = q.restrict(a, b);
+      const AffinePolynomial dx =
+          x - AffinePolynomial::constant(qr.control_points().row(0), p_.nx_, a, b);
+      const AffinePolynomial dy =
+          y - AffinePolynomial::constant(qr.control_points().row(1), p_.nx_, a, b);
+      QuadraticFamily d = QuadraticFamily::sum_of_products({{dx, dx}, {dy, dy}});
+      d.add_constant(-r2 * (1.0 + opt_.backoff));
+      d *= 1.0 / r2;
+      add(kind, d, other);
+    }
+  }
+
+  /// tan β (d·ṗ) ∓ d × ṗ ≥ 0, d = E − p.
+  void add_camera(const Curve2d& target, double half_angle, double scale) {
+    const double tb = std::tan(half_angle) * (1.0 - opt_.backoff);
+    for (const auto& [a, b] : pieces(p_.t0_, p_.tf_)) {
+      const auto [dx, dy, vx, vy] = relative(target, a, b);
+      const QuadraticFamily dot = QuadraticFamily::sum_of_products({{dx, vx}, {dy, vy}});
+      QuadraticFamily cr = QuadraticFamily::product(dx, vy);
+      QuadraticFamily cr2 = QuadraticFamily::product(dy, vx);
+      cr2 *= -1.0;
+      cr += cr2;
+      for (double sign : {1.0, -1.0}) {
+        QuadraticFamily t = dot;
+        t *= tb;
+        QuadraticFamily c = cr;
+        c *= -sign;
+        t += c;
+        t *= 1.0 / scale;
+        add(ConstraintKind::kCamera, t);
+      }
+    }
+  }
+
+  /// Acceleration energy weight · ∫‖p̈‖² dt as a quadratic form.
+  void add_acceleration_energy(double weight) {
+    if (weight <= 0.0) return;
+    const AffinePolynomial ax = p_.px_.derivative().derivative(),
+                           ay = p_.py_.derivative().derivative();
+    const Matrix g = gram_matrix(ax.degree(), p_.tf_ - p_.t0_);
+    p_.quadratic_cost_ += weight * (ax.alpha() * g * ax.alpha().transpose() +
+                                    ay.alpha() * g * ay.alpha().transpose());
+  }
+
+  /// weight · ∫ (d × ṗ)² dt and weight · ∫ (‖ṗ‖² − v²)² dt as squared residual polynomials.
+  void add_line_of_sight(const Curve2d& target, double weight) {
+    if (weight <= 0.0) return;
+    const auto [dx, dy, vx, vy] = relative(target, p_.t0_, p_.tf_);
+    QuadraticFamily cr = QuadraticFamily::product(dx, vy);
+    QuadraticFamily cr2 = QuadraticFamily::product(dy, vx);
+    cr2 *= -1.0;
+    cr += cr2;
+    const int deg = cr.size() - 1;
+    p_.squared_.push_back({cr, weight * gram_matrix(deg, p_.tf_ - p_.t0_)});
+  }
+
+  void add_speed_regulariser(double speed, double weight) {
+    if (weight <= 0.0) return;
+    const AffinePolynomial vx = p_.px_.derivative(), vy = p_.py_.derivative();
+    QuadraticFamily s = QuadraticFamily::sum_of_products({{vx, vx}, {vy, vy}});
+    s.add_constant(-speed * speed);
+    const int deg = s.size() - 1;
+    p_.squared_.push_back({s, weight * gram_matrix(deg, p_.tf_ - p_.t0_)});
+  }
+
+  TrajectoryProblem finish_fitting(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points) {
+    p_.finalise();
+    p_.initial_ = p_.decision_fitting(times, points);
+    return std::move(p_);
+  }
+
+  TrajectoryProblem finish(const Curve2d& guess) {
+    p_.finalise();
+    p_.initial_ = p_.decision_from(guess);
+    return std::move(p_);
+  }
+
+  double duration() const { return p_.tf_ - p_.t0_; }
+
+ private:
+  std::vector<std::pair<double, double>> pieces(double a, double b) const {
+    std::vector<std::pair<double, double>> out;
+    for (int i = 0; i < opt_.pieces; ++i)
+      out.emplace_back(a + (b - a) * i / opt_.pieces,
+                       i + 1 == opt_.pieces ? b : a + (b - a) * (i + 1) / opt_.pieces);
+    return out;
+  }
+
+  /// d = E − p and ṗ on [a, b], all four at the degree of d·ṗ's factors' common form.
+  std::tuple<AffinePolynomial, AffinePolynomial, AffinePolynomial, AffinePolynomial> relative(
+      const Curve2d& target, double a, double b) const {
+    const AffinePolynomial x = p_.px_.restrict(a, b), y = p_.py_.restrict(a, b);
+    const Curve2d e = target.restrict(a, b);
+    const AffinePolynomial dx =
+        AffinePolynomial::constant(e.control_points().row(0), p_.nx_, a, b) - x;
+    const AffinePolynomial dy =
+        AffinePolynomial::constant(e.control_points().row(1), p_.nx_, a, b) - y;
+    return {dx, dy, x.derivative(), y.derivative()};
+  }
+
+  void add(ConstraintKind kind, const QuadraticFamily& f, int other = -1) {
+    // Keep only the coefficients that depend on x; report fixed ones that are already violated.
+    std::vector<int> keep;
+    for (int k = 0; k < f.size(); ++k) {
+      if (f.is_constant(k)) {
+        const double v = f.dense_block(k)(p_.nx_, p_.nx_);
+        if (v < 0.0) p_.start_violations_.push_back({kind, other, v});
+      } else {
+        keep.push_back(k);
+      }
+    }
+    if (keep.empty()) return;
+    const QuadraticFamily kept = f.select(keep);
+    if (!p_.blocks_.empty() && p_.blocks_.back().kind == kind && p_.blocks_.back().other == other) {
+      p_.blocks_.back().count += kept.size();
+    } else {
+      p_.blocks_.push_back({kind, p_.constraints_.size(), kept.size(), other});
+    }
+    p_.constraints_.append(kept);
+  }
+
+  FormulationOptions opt_;
+  UavState start_;
+  Limits limits_;
+  TrajectoryProblem p_;
+  bool flight_ = false;
+  int nfree_points_ = 0;
+  Eigen::Vector2d u_ = Eigen::Vector2d::UnitX();
+  Eigen::Vector2d end_base_ = Eigen::Vector2d::Zero();
+};
+
+TrajectoryProblem make_flight_problem(const FlightSpec& spec, const FormulationOptions& options) {
+  if (auto why = spec.validate()) throw std::invalid_argument(*why);
+  ProblemBuilder b(options, spec.start, spec.tf, spec.limits);
+  const Eigen::Vector2d u(std::cos(spec.entry_angle), std::sin(spec.entry_angle));
+  const Eigen::Vector2d e_target = spec.target(spec.tf);
+  const Eigen::Vector2d end = e_target - spec.outer_radius * u;
+  const Eigen::Vector2d end_velocity = spec.monitoring_speed * u;
+  // Line-of-sight rate at the hand-off, λ̇ = (u × Ė)/R_O (ṗ ∥ u drops out): ending with ω = λ̇
+  // lets the monitoring piece start already turning with the line of sight.
+  const Eigen::Vector2d e_rate = spec.target.derivative_at(spec.tf);
+  const double end_turn_rate =
+      std::clamp(cross2(u, e_rate) / spec.outer_radius, -0.5 * spec.limits.turn_rate_max,
+                 0.5 * spec.limits.turn_rate_max);
+  b.layout(std::pair{end, end_velocity}, end_turn_rate);
+  b.add_dynamics();
+  b.add_clearance(ConstraintKind::kNoFly, spec.target, spec.no_fly_radius, -1);
+  for (size_t i = 0; i < spec.others.size(); ++i)
+    b.add_clearance(ConstraintKind::kSeparation, spec.others[i].trajectory,
+                    spec.limits.separation_min, static_cast<int>(i));
+  const double T = b.duration();
+  const double a_ref = spec.limits.turn_rate_max * spec.monitoring_speed;
+  b.add_acceleration_energy(1.0 / (T * a_ref * a_ref));
+  // Start point: the shortest Dubins path between the end poses, with a turning radius that uses
+  // half the turn-rate limit at the larger end speed, flown at constant speed; else a cubic.
+  const double radius =
+      std::max(spec.start.speed(), spec.monitoring_speed) / (0.5 * spec.limits.turn_rate_max);
+  const auto path =
+      shortest_dubins(spec.start.position, spec.start.heading(), end, spec.entry_angle, radius);
+  if (path) {
+    const int samples = 4 * (options.degree + 1);
+    Eigen::VectorXd times(samples);
+    Eigen::Matrix2Xd points(2, samples);
+    for (int i = 0; i < samples; ++i) {
+      const double f = static_cast<double>(i) / (samples - 1);
+      times[i] = spec.start.time + f * T;
+      points.col(i) = path->at(f * path->length()).head<2>();
+    }
+    return b.finish_fitting(times, points);
+  }
+  Curve2d::ControlPoints h(2, 4);
+  h.col(0) = spec.start.position;
+  h.col(1) = spec.start.position + spec.start.velocity * T / 3.0;
+  h.col(2) = end - end_velocity * T / 3.0;
+  h.col(3) = end;
+  return b.finish(Curve2d(h, spec.start.time, spec.tf).elevate_to(options.degree));
+}
+
+TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
+                                          const FormulationOptions& options) {
+  if (auto why = spec.validate()) throw std::invalid_argument(*why);
+  ProblemBuilder b(options, spec.start, spec.tf, spec.limits);
+  b.layout(std::nullopt, 0.0);
+  b.add_dynamics();
+  b.add_clearance(ConstraintKind::kNoFly, spec.target, spec.no_fly_radius, -1);
+  for (size_t i = 0; i < spec.others.size(); ++i)
+    b.add_clearance(ConstraintKind::kSeparation, spec.others[i].trajectory,
+                    spec.limits.separation_min, static_cast<int>(i));
+  const double T = b.duration();
+  const double rv = spec.outer_radius * spec.monitoring_speed;
+  if (spec.keep_in_view) {
+    b.add_camera(spec.target, spec.camera_half_angle, rv);
+    b.add_line_of_sight(spec.target, spec.weight_line_of_sight / (T * rv * rv));
+  }
+  const double v2 = spec.monitoring_speed * spec.monitoring_speed;
+  b.add_speed_regulariser(spec.monitoring_speed, spec.weight_speed / (T * v2 * v2));
+  const double a_ref = spec.limits.turn_rate_max * spec.monitoring_speed;
+  b.add_acceleration_energy(spec.weight_acceleration / (T * a_ref * a_ref));
+  // Start point: a unicycle simulated from the start state and fitted by least squares: it
+  // steers towards the predicted target (pure pursuit, at most half the turn-rate limit) while its
+  // speed relaxes to v_m; a safe piece lets its turn rate decay instead.
+  const int samples = 4 * (options.degree + 1);
+  const int steps = 400;
+  const double dt = T / steps;
+  Eigen::VectorXd times(samples);
+  Eigen::Matrix2Xd points(2, samples);
+  Eigen::Vector2d pos = spec.start.position;
+  double psi = spec.start.heading(), speed = spec.start.speed(), omega = spec.start.turn_rate();
+  const double omega_cap = 0.5 * spec.limits.turn_rate_max;
+  int next = 0;
+  for (int k = 0; k <= steps && next < samples; ++k) {
+    const double t = spec.start.time + k * dt;
+    while (next < samples && spec.start.time + T * next / (samples - 1) <= t + 1e-12) {
+      times[next] = spec.start.time + T * next / (samples - 1);
+      points.col(next) = pos;
+      ++next;
+    }
+    if (spec.keep_in_view) {
+      const Eigen::Vector2d d = spec.target(std::min(t, spec.tf)) - pos;
+      omega =
+          std::clamp(2.0 * std::remainder(std::atan2(d.y(), d.x()) - psi, 2.0 * 3.141592653589793),
+                     -omega_cap, omega_cap);
+    } else {
+      omega *= std::exp(-dt);
+    }
+    speed += (spec.monitoring_speed - speed) * (1.0 - std::exp(-dt / 2.0));
+    psi += omega * dt;
+    pos += speed * dt * Eigen::Vector2d(std::cos(psi), std::sin(psi));
+  }
+  for (; next < samples; ++next) {
+    times[next] = spec.tf;
+    points.col(next) = pos;
+  }
+  return b.finish_fitting(times, points);
+}
+
+// ---- the problem -------------------------------------------------------------------------------
+
+void TrajectoryProblem::finalise() {
+  int kmax = 1;
+  constraints_.prepare();
+  for (const auto& s : squared_) {
+    s.residual.prepare();
+    kmax = std::max(kmax, s.residual.size());
+  }
+  xt_.resize(nx_ + 1);
+  qx_.resize(nx_ + 1);
+  r_.resize(kmax);
+  gr_.resize(kmax);
+  jr_.resize(kmax, nx_);
+  gj_.resize(kmax, nx_);
+}
+
+double TrajectoryProblem::objective(const solver::ConstVectorRef& x) {
+  xt_.head(nx_) = x;
+  xt_[nx_] = 1.0;
+  qx_.noalias() = quadratic_cost_ * xt_;
+  double f = xt_.dot(qx_);
+  for (const auto& s : squared_) {
+    const int k = s.residual.size();
+    auto r = r_.head(k);
+    auto gr = gr_.head(k);
+    s.residual.values(x, r);
+    gr.noalias() = s.gram * r;
+    f += r.dot(gr);
+  }
+  return f;
+}
+
+double TrajectoryProblem::objective_gradient(const solver::ConstVectorRef& x,
+                                             solver::VectorRef gradient) {
+  // x̃ᵀ Q x̃ with symmetric Q: gradient 2 (Q x̃)[0:nx].
+  xt_.head(nx_) = x;
+  xt_[nx_] = 1.0;
+  gradient.noalias() = 2.0 * quadratic_cost_.topRows(nx_) * xt_;
+  double f = 0.5 * gradient.dot(x) + xt_.dot(quadratic_cost_.col(nx_));
+  for (const auto& s : squared_) {
+    const int k = s.residual.size();
+    auto r = r_.head(k);
+    auto j = jr_.topRows(k);
+    s.residual.values_jacobian(x, r, j);
+    auto gr = gr_.head(k);
+    gr.noalias() = s.gram * r;
+    f += r.dot(gr);
+    gradient.noalias() += 2.0 * j.transpose() * gr;
+  }
+  return f;
+}
+
+void TrajectoryProblem::constraints(const solver::ConstVectorRef& x, solver::VectorRef values) {
+  constraints_.values(x, values);
+}
+
+void TrajectoryProblem::constraints_jacobian(const solver::ConstVectorRef& x,
+                                             solver::VectorRef values, solver::MatrixRef jacobian) {
+  constraints_.values_jacobian(x, values, jacobian);
+}
+
+bool TrajectoryProblem::lagrangian_hessian(const solver::ConstVectorRef& x, double sigma,
+                                           const solver::ConstVectorRef& weights_c,
+                                           const solver::ConstVectorRef& weights_h,
+                                           solver::MatrixRef hessian) {
+  (void)weights_h;
+  hessian.setZero();
+  constraints_.add_weighted_hessian(weights_c, hessian);
+  if (sigma != 0.0) {
+    hessian.noalias() += (2.0 * sigma) * quadratic_cost_.topLeftCorner(nx_, nx_);
+    for (const auto& s : squared_) {
+      // ∇²(rᵀGr) = 2 JᵀGJ + Σ_k 2 (G r)_k ∇²r_k.
+      const int k = s.residual.size();
+      auto r = r_.head(k);
+      auto j = jr_.topRows(k);
+      s.residual.values_jacobian(x, r, j);
+      auto gr = gr_.head(k);
+      gr.noalias() = (2.0 * sigma) * (s.gram * r);
+      s.residual.add_weighted_hessian(gr, hessian);
+      auto gj = gj_.topRows(k);
+      gj.noalias() = s.gram * j;
+      hessian.noalias() += (2.0 * sigma) * j.transpose() * gj;
+    }
+  }
+  return true;
+}
+
+Curve2d TrajectoryProblem::trajectory(const Eigen::Ref<const Vector>& x) const {
+  Curve2d::ControlPoints cp(2, degree_ + 1);
+  cp.row(0) = px_.coefficients(x).transpose();
+  cp.row(1) = py_.coefficients(x).transpose();
+  return Curve2d(cp, t0_, tf_);
+}
+
+Vector TrajectoryProblem::decision_from(const Curve2d& reference) const {
+  if (reference.degree() != degree_)
+    throw std::invalid_argument("TrajectoryProblem::decision_from: reference degree " +
+                                std::to_string(reference.degree()) +
+                                " != " + std::to_string(degree_));
+  // Least squares on the affine map cp = A x + a (exact for the free control points; the
+  // end-line parameter of a flight is projected).
+  Matrix a(2 * (degree_ + 1), nx_);
+  Vector rhs(2 * (degree_ + 1));
+  for (int k = 0; k <= degree_; ++k) {
+    a.row(2 * k) = px_.alpha().col(k).head(nx_).transpose();
+    a.row(2 * k + 1) = py_.alpha().col(k).head(nx_).transpose();
+    rhs[2 * k] = reference.control_points()(0, k) - px_.alpha()(nx_, k);
+    rhs[2 * k + 1] = reference.control_points()(1, k) - py_.alpha()(nx_, k);
+  }
+  return a.colPivHouseholderQr().solve(rhs);
+}
+
+Vector TrajectoryProblem::decision_fitting(const Eigen::VectorXd& times,
+                                           const Eigen::Matrix2Xd& points) const {
+  // p(t_s) = Σ_k b_k(t_s) c_k(x) is affine in x: stack both coordinates of every sample.
+  const int ns = static_cast<int>(times.size());
+  Matrix a(2 * ns, nx_);
+  Vector rhs(2 * ns);
+  Eigen::RowVectorXd basis(degree_ + 1);
+  for (int s = 0; s < ns; ++s) {
+    for (int k = 0; k <= degree_; ++k) {
+      Eigen::RowVectorXd e = Eigen::RowVectorXd::Zero(degree_ + 1);
+      e[k] = 1.0;
+      basis[k] = bz::Curve1d(e, t0_, tf_)(times[s])(0);
+    }
+    a.row(2 * s) = basis * px_.alpha().topRows(nx_).transpose();
+    a.row(2 * s + 1) = basis * py_.alpha().topRows(nx_).transpose();
+    rhs[2 * s] = points(0, s) - basis.dot(px_.alpha().row(nx_));
+    rhs[2 * s + 1] = points(1, s) - basis.dot(py_.alpha().row(nx_));
+  }
+  return a.colPivHouseholderQr().solve(rhs);
+}
+
+}  // namespace vigil::problems

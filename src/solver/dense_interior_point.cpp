@@ -1,0 +1,647 @@
+#include "vigil/solver/dense_interior_point.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace vigil::solver {
+
+namespace {
+
+// W&B Section 3 constants (names follow the paper).
+constexpr double kKappaEpsilon = 10.0;  // barrier subproblem tolerance factor, Eq. 7
+constexpr double kKappaMu = 0.2;        // linear barrier decrease, Eq. 7
+constexpr double kThetaMu = 1.5;        // superlinear barrier decrease, Eq. 7
+constexpr double kTauMin = 0.99;        // fraction to the boundary, Eq. 8
+constexpr double kKappaSigma = 1e10;    // multiplier safeguard, Eq. 16
+constexpr double kScaleMax = 100.0;     // s_max of the KKT error scaling, Eq. 5
+constexpr double kDeltaInit = 1e-4;     // Algorithm IC: first regularisation
+constexpr double kDeltaMin = 1e-20;     // Algorithm IC
+constexpr double kDeltaMax = 1e40;      // Algorithm IC
+constexpr double kDeltaDecrease = 1.0 / 3.0;
+constexpr double kDeltaIncrease = 8.0;
+constexpr double kDeltaIncreaseFirst = 100.0;
+constexpr double kArmijo = 1e-4;      // sufficient decrease of the merit function
+constexpr double kPenaltyRho = 0.1;   // N&W Eq. 18.36
+constexpr double kPenaltyMax = 1e12;  // beyond this the constraints are deemed incompatible
+constexpr int kMaxBacktracks = 40;
+constexpr int kMaxRecoveries = 4;           // line-search failures retried with more regularisation
+constexpr double kInfeasStationary = 1e-6;  // relative stationarity of the infeasibility
+constexpr int kInfeasStallIterations = 4;
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+/// Every scratch array of an iteration; sized once per problem size.
+struct DenseInteriorPoint::Workspace {
+  int n = -1, m = -1, p = -1, nb = -1;
+  int mt = 0;  // m + nb: general inequalities first, then bound rows
+
+  Vector lower, upper;
+  Eigen::VectorXi bound_index;  // variable of bound row k
+  Vector bound_sign;            // +1 lower (x − l), −1 upper (u − x)
+  Vector bound_value;
+
+  Vector x, x_trial, dx, dx2, grad, r_d, r1, u, tmp_n;
+  Vector c, c_trial;                                                // m
+  Matrix jac, jac_scaled;                                           // m × n
+  Vector h, h_trial, h2, y, dy, dy2, wh, rhs_p;                     // p
+  Matrix eq_jac, v_np;                                              // p × n, n × p
+  Matrix schur;                                                     // p × p
+  Vector g, s, z, ds, ds2, dz, r_p, rp2, sigma, s_trial, wc, viol;  // mt (wc: m)
+  Matrix hess, kkt;                                                 // n × n
+  Eigen::LLT<Matrix> llt;
+  Eigen::LLT<Matrix> llt_schur;
+
+  void resize(int n_, int m_, int p_, int nb_) {
+    if (n == n_ && m == m_ && p == p_ && nb == nb_) return;
+    n = n_, m = m_, p = p_, nb = nb_, mt = m_ + nb_;
+    for (Vector* v : {&lower, &upper, &x, &x_trial, &dx, &dx2, &grad, &r_d, &r1, &u, &tmp_n})
+      v->setZero(n);
+    bound_index.setZero(nb);
+    bound_sign.setZero(nb);
+    bound_value.setZero(nb);
+    c.setZero(m);
+    c_trial.setZero(m);
+    wc.setZero(m);
+    jac.setZero(m, n);
+    jac_scaled.setZero(m, n);
+    for (Vector* v : {&h, &h_trial, &h2, &y, &dy, &dy2, &wh, &rhs_p}) v->setZero(p);
+    eq_jac.setZero(p, n);
+    v_np.setZero(n, p);
+    schur.setZero(p, p);
+    for (Vector* v : {&g, &s, &z, &ds, &ds2, &dz, &r_p, &rp2, &sigma, &s_trial, &viol})
+      v->setZero(mt);
+    hess.setZero(n, n);
+    kkt.setZero(n, n);
+    // Factorising an identity sizes the decompositions' storage (and initialises their state).
+    llt.compute(Matrix::Identity(n, n));
+    llt_schur.compute(Matrix::Identity(p, p));
+  }
+};
+
+DenseInteriorPoint::DenseInteriorPoint(Options options)
+    : options_(options), ws_(std::make_unique<Workspace>()) {}
+DenseInteriorPoint::~DenseInteriorPoint() = default;
+DenseInteriorPoint::DenseInteriorPoint(DenseInteriorPoint&&) noexcept = default;
+DenseInteriorPoint& DenseInteriorPoint::operator=(DenseInteriorPoint&&) noexcept = default;
+
+void DenseInteriorPoint::reserve(int n, int m, int p, int num_bounds) {
+  ws_->resize(n, m, p, num_bounds);
+}
+
+namespace {
+
+/// Sets the message without allocating when the Result's string already has the capacity.
+void set_message(Result& r, const char* fmt, double a = 0.0, double b = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a, b);
+  r.message.assign(buf);
+}
+
+void resize_result(Result& r, int n, int m, int p) {
+  r.x.resize(n);
+  r.multipliers.inequality.resize(m);
+  r.multipliers.equality.resize(p);
+  r.multipliers.lower_bound.resize(n);
+  r.multipliers.upper_bound.resize(n);
+  if (r.message.capacity() < 255) r.message.reserve(255);
+}
+
+}  // namespace
+
+void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const Multipliers* warm,
+                               Result& result) {
+  const Clock::time_point t_start = Clock::now();
+  const Options& opt = options_;
+  result.iterations = 0;
+  result.function_evaluations = result.gradient_evaluations = result.hessian_evaluations = 0;
+  result.kkt_error = kInfinity;
+  result.max_violation = kInfinity;
+  result.message.clear();  // keeps its capacity
+  result.objective = kInfinity;
+  auto finish = [&](Status st) {
+    result.status = st;
+    result.wall_time = seconds_since(t_start);
+  };
+
+  if (auto why = opt.validate()) {
+    result.x = x0;
+    result.message = *why;
+    return finish(Status::kInvalidOptions);
+  }
+  if (auto why = check_problem(problem, x0)) {
+    result.x = x0;
+    result.message = *why;
+    return finish(Status::kInvalidProblem);
+  }
+  const int n = problem.num_variables();
+  const int m = problem.num_constraints();
+  const int p = problem.num_equalities();
+
+  // ---- bounds → bound rows (need the count before sizing the workspace) -------------------------
+  Workspace& w = *ws_;
+  if (w.n != n) {
+    w.lower.resize(n);
+    w.upper.resize(n);
+  }
+  problem.variable_bounds(w.lower, w.upper);
+  int nb = 0;
+  for (int k = 0; k < n; ++k) {
+    if (!(w.lower[k] < w.upper[k])) {
+      result.x = x0;
+      set_message(result,
+                  "variable bounds: lower %g must be < upper %g (fix a variable with an "
+                  "equality instead)",
+                  w.lower[k], w.upper[k]);
+      return finish(Status::kInvalidProblem);
+    }
+    nb += std::isfinite(w.lower[k]) + std::isfinite(w.upper[k]);
+  }
+  {
+    // resize() may reset lower/upper; keep them.
+    const bool same = w.n == n && w.m == m && w.p == p && w.nb == nb;
+    if (!same) {
+      Vector lo = w.lower, up = w.upper;  // allocation only when the size changes
+      w.resize(n, m, p, nb);
+      w.lower = lo;
+      w.upper = up;
+    }
+  }
+  resize_result(result, n, m, p);
+  const int mt = w.mt;
+  {
+    int k = 0;
+    for (int i = 0; i < n; ++i) {
+      if (std::isfinite(w.lower[i]))
+        w.bound_index[k] = i, w.bound_sign[k] = 1.0, w.bound_value[k++] = w.lower[i];
+      if (std::isfinite(w.upper[i]))
+        w.bound_index[k] = i, w.bound_sign[k] = -1.0, w.bound_value[k++] = w.upper[i];
+    }
+  }
+
+  // ---- helpers
+  // ------------------------------------------------------------------------------------
+  auto bound_rows = [&](const Vector& x, Vector& g) {
+    for (int k = 0; k < nb; ++k)
+      g[m + k] = w.bound_sign[k] * (x[w.bound_index[k]] - w.bound_value[k]);
+  };
+  // Values at x_trial into c_trial/h_trial; returns f (NaN when any value is not finite).
+  auto eval_values = [&](const Vector& x) -> double {
+    ++result.function_evaluations;
+    double f = problem.objective(x);
+    if (m > 0) problem.constraints(x, w.c_trial);
+    if (p > 0) problem.equalities(x, w.h_trial);
+    if (!std::isfinite(f) || !w.c_trial.allFinite() || !w.h_trial.allFinite())
+      return std::numeric_limits<double>::quiet_NaN();
+    return f;
+  };
+  // Values and first derivatives at w.x.
+  auto eval_derivatives = [&]() -> double {
+    ++result.function_evaluations;
+    ++result.gradient_evaluations;
+    double f = problem.objective_gradient(w.x, w.grad);
+    if (m > 0) problem.constraints_jacobian(w.x, w.c, w.jac);
+    if (p > 0) problem.equalities_jacobian(w.x, w.h, w.eq_jac);
+    if (!std::isfinite(f) || !w.grad.allFinite() || !w.c.allFinite() || !w.jac.allFinite() ||
+        !w.h.allFinite() || !w.eq_jac.allFinite())
+      return std::numeric_limits<double>::quiet_NaN();
+    w.g.head(m) = w.c;
+    bound_rows(w.x, w.g);
+    return f;
+  };
+  // Jᵀ v over general and bound rows, accumulated into out (out += sign · Jᵀ v).
+  auto add_jt = [&](const Vector& v, double sign, Vector& out) {
+    if (m > 0) out.noalias() += sign * (w.jac.transpose() * v.head(m));
+    for (int k = 0; k < nb; ++k) out[w.bound_index[k]] += sign * w.bound_sign[k] * v[m + k];
+  };
+  auto violation_at = [&](const Vector& gv, const Vector& hv) {
+    double v = 0.0;
+    for (int i = 0; i < m; ++i) v = std::max(v, -gv[i]);
+    if (p > 0) v = std::max(v, hv.cwiseAbs().maxCoeff());
+    return v;
+  };
+
+  // ---- starting point -------------------------------------------------------------------------
+  w.x = x0;
+  for (int k = 0; k < n; ++k) {
+    // Push strictly inside the bounds (W&B Eq. 11 style).
+    const double lo = w.lower[k], up = w.upper[k];
+    double push_lo = opt.slack_push * std::max(1.0, std::abs(lo));
+    double push_up = opt.slack_push * std::max(1.0, std::abs(up));
+    if (std::isfinite(lo) && std::isfinite(up)) {
+      push_lo = std::min(push_lo, 0.5 * (up - lo));
+      push_up = std::min(push_up, 0.5 * (up - lo));
+    }
+    if (std::isfinite(lo)) w.x[k] = std::max(w.x[k], lo + push_lo);
+    if (std::isfinite(up)) w.x[k] = std::min(w.x[k], up - push_up);
+  }
+  double f = eval_derivatives();
+  if (!std::isfinite(f)) {
+    result.x = w.x;
+    result.message.assign("non-finite objective, constraint or derivative at the start point");
+    return finish(Status::kEvaluationError);
+  }
+  const bool warm_z = warm != nullptr && warm->inequality.size() == m;
+  const bool warm_b =
+      warm != nullptr && warm->lower_bound.size() == n && warm->upper_bound.size() == n;
+  const bool is_warm = warm != nullptr && (warm_z || warm_b || m + nb == 0);
+  double mu = is_warm ? opt.mu_warm : opt.mu_init;
+  for (int i = 0; i < mt; ++i) {
+    double zw = -1.0;
+    if (i < m && warm_z) zw = std::max(0.0, warm->inequality[i]);
+    if (i >= m && warm_b) {
+      const int k = i - m;
+      zw = std::max(0.0, w.bound_sign[k] > 0 ? warm->lower_bound[w.bound_index[k]]
+                                             : warm->upper_bound[w.bound_index[k]]);
+    }
+    if (i >= m) {
+      w.s[i] = w.g[i];  // already strictly positive
+    } else if (zw >= 0.0) {
+      // Warm: keep s·z ≈ μ_warm on active constraints, s ≈ c on inactive ones.
+      w.s[i] = std::max(w.g[i], mu / std::max(zw, std::sqrt(mu)));
+    } else {
+      w.s[i] = std::max(w.g[i], opt.slack_push * std::max(1.0, std::abs(w.g[i])));
+    }
+    // Cold: centred (s·z = μ) but at most 1 (Ipopt starts at z = 1), so that violated
+    // constraints with small pushed slacks do not start with large multipliers.
+    w.z[i] = zw >= 0.0 ? std::max(zw, mu / w.s[i]) : std::min(1.0, mu / w.s[i]);
+  }
+  if (p > 0) {
+    if (warm != nullptr && warm->equality.size() == p)
+      w.y = warm->equality;
+    else
+      w.y.setZero();
+  }
+
+  // ---- main loop --------------------------------------------------------------------------------
+  const double mu_min = std::min(opt.mu_init, opt.tolerance / 10.0);
+  double nu = 1.0;          // ℓ1 penalty
+  double delta_last = 0.0;  // last nonzero regularisation (Algorithm IC)
+  int infeasible_stall = 0;
+  int recoveries = 0;
+  double delta_floor = 0.0;  // raised after a line-search failure
+  Status status = Status::kMaxIterations;
+  double kkt0 = kInfinity;
+
+  auto kkt_error = [&](double mu_e) {
+    // W&B Eq. 5 with r_d, r_p and complementarity.
+    const double z1 = mt > 0 ? w.z.lpNorm<1>() : 0.0;
+    const double y1 = p > 0 ? w.y.lpNorm<1>() : 0.0;
+    const double sd = std::max(kScaleMax, (z1 + y1) / std::max(1, mt + p)) / kScaleMax;
+    const double sc = std::max(kScaleMax, z1 / std::max(1, mt)) / kScaleMax;
+    double e = w.r_d.lpNorm<Eigen::Infinity>() / sd;
+    if (mt > 0) {
+      e = std::max(e, w.r_p.lpNorm<Eigen::Infinity>());
+      double comp = 0.0;
+      for (int i = 0; i < mt; ++i) comp = std::max(comp, std::abs(w.s[i] * w.z[i] - mu_e));
+      e = std::max(e, comp / sc);
+    }
+    if (p > 0) e = std::max(e, w.h.lpNorm<Eigen::Infinity>());
+    return e;
+  };
+
+  for (;;) {
+    // Residuals of the primal-dual system at the current iterate.
+    w.r_d = w.grad;
+    add_jt(w.z, -1.0, w.r_d);
+    if (p > 0) w.r_d.noalias() -= w.eq_jac.transpose() * w.y;
+    w.r_p = w.g - w.s;
+    w.r_p.tail(nb).setZero();  // bound slacks are the bound rows themselves
+    kkt0 = kkt_error(0.0);
+    result.max_violation = violation_at(w.g, w.h);
+    if (kkt0 <= opt.tolerance && result.max_violation <= opt.constraint_tolerance) {
+      status = Status::kConverged;
+      break;
+    }
+
+    // Local infeasibility: stationary point of ½‖max(0,−c)‖² + ½‖h‖² that violates constraints.
+    if (result.max_violation > opt.constraint_tolerance) {
+      w.tmp_n.setZero();
+      double vnorm2 = 0.0;
+      for (int i = 0; i < m; ++i) {
+        w.viol[i] = std::max(0.0, -w.g[i]);
+        vnorm2 += w.viol[i] * w.viol[i];
+      }
+      if (m > 0) w.tmp_n.noalias() -= w.jac.transpose() * w.viol.head(m);
+      if (p > 0) {
+        w.tmp_n.noalias() += w.eq_jac.transpose() * w.h;
+        vnorm2 += w.h.squaredNorm();
+      }
+      double jscale = 1.0;
+      if (m > 0) jscale = std::max(jscale, w.jac.rowwise().norm().maxCoeff());
+      if (p > 0) jscale = std::max(jscale, w.eq_jac.rowwise().norm().maxCoeff());
+      const bool stationary =
+          w.tmp_n.lpNorm<Eigen::Infinity>() <= kInfeasStationary * jscale * std::sqrt(vnorm2);
+      infeasible_stall = stationary ? infeasible_stall + 1 : 0;
+      if (infeasible_stall >= kInfeasStallIterations) {
+        status = Status::kLocallyInfeasible;
+        break;
+      }
+    } else {
+      infeasible_stall = 0;
+    }
+
+    if (result.iterations >= opt.max_iterations) {
+      status = Status::kMaxIterations;
+      break;
+    }
+    if (seconds_since(t_start) >= opt.time_limit) {
+      status = Status::kTimeLimit;
+      break;
+    }
+    ++result.iterations;
+
+    // Barrier update.
+    if (mt > 0) {
+      if (opt.barrier == Options::Barrier::kMonotone) {
+        while (mu > mu_min && kkt_error(mu) <= kKappaEpsilon * mu)
+          mu = std::max(mu_min, std::min(kKappaMu * mu, std::pow(mu, kThetaMu)));
+      } else {
+        // LOQO (Vanderbei & Shanno 1999): centrality ξ = min s_i z_i / mean, σ = 0.1 min(.05
+        // (1−ξ)/ξ, 2)³, never below the tolerance-driven floor.
+        const double avg = w.s.dot(w.z) / mt;
+        const double xi = (w.s.array() * w.z.array()).minCoeff() / avg;
+        const double sig = 0.1 * std::pow(std::min(0.05 * (1.0 - xi) / xi, 2.0), 3.0);
+        mu = std::max(mu_min, sig * avg);
+      }
+    }
+
+    // Hessian of the Lagrangian f − zᵀc − yᵀh.
+    if (m > 0) w.wc = -w.z.head(m);
+    if (p > 0) w.wh = -w.y;
+    ++result.hessian_evaluations;
+    if (!problem.lagrangian_hessian(w.x, 1.0, w.wc, w.wh, w.hess)) {
+      result.message.assign("the problem does not provide lagrangian_hessian()");
+      status = Status::kInvalidProblem;
+      break;
+    }
+    if (!w.hess.allFinite()) {
+      result.message.assign("non-finite Hessian of the Lagrangian");
+      status = Status::kNumericalFailure;
+      break;
+    }
+
+    // Reduced matrix K = W + Jᵀ Σ J (lower triangle), Σ = Z S⁻¹.
+    w.sigma = w.z.cwiseQuotient(w.s);
+    w.kkt.triangularView<Eigen::Lower>() = w.hess;
+    if (m > 0) {
+      w.jac_scaled = w.sigma.head(m).cwiseSqrt().asDiagonal() * w.jac;
+      w.kkt.selfadjointView<Eigen::Lower>().rankUpdate(w.jac_scaled.transpose());
+    }
+    for (int k = 0; k < nb; ++k) {
+      const int i = w.bound_index[k];
+      w.kkt(i, i) += w.sigma[m + k];
+    }
+    // Inertia correction (W&B Algorithm IC, on K alone).
+    double delta = delta_floor;
+    bool factored = false;
+    for (;;) {
+      if (delta == 0.0)
+        w.llt.compute(w.kkt);
+      else
+        w.llt.compute(w.kkt + delta * Matrix::Identity(n, n));
+      if (w.llt.info() == Eigen::Success) {
+        factored = true;
+        break;
+      }
+      if (delta == 0.0)
+        delta = delta_last == 0.0 ? kDeltaInit : std::max(kDeltaMin, kDeltaDecrease * delta_last);
+      else
+        delta *= delta_last == 0.0 ? kDeltaIncreaseFirst : kDeltaIncrease;
+      if (delta > kDeltaMax) break;
+    }
+    if (!factored) {
+      result.message.assign("no regularisation made the reduced matrix positive definite");
+      status = Status::kNumericalFailure;
+      break;
+    }
+    if (delta > 0.0) delta_last = delta;
+
+    if (p > 0) {
+      // Schur complement A K⁻¹ Aᵀ of the equalities.
+      w.v_np = w.eq_jac.transpose();
+      w.llt.solveInPlace(w.v_np);
+      w.schur.noalias() = w.eq_jac * w.v_np;
+      w.llt_schur.compute(w.schur);
+      if (w.llt_schur.info() != Eigen::Success) {
+        // Rank-deficient equality Jacobian: regularise (W&B δ_c).
+        const double dc = 1e-8 * std::max(1.0, w.schur.diagonal().maxCoeff());
+        w.llt_schur.compute(w.schur + dc * Matrix::Identity(p, p));
+      }
+    }
+    // Primal step for primal residuals (rp, hres): K dx − Aᵀ dy = r1, A dx = −hres, with
+    // r1 = −r_d + Jᵀ(μ/s − z − Σ rp), and ds = J dx + rp (N&W Eq. 19.12 eliminated).
+    auto primal_step = [&](const Vector& rp, const Vector& hres, Vector& dx, Vector& ds,
+                           Vector& dy) {
+      w.r1 = -w.r_d;
+      ds = (mu / w.s.array() - w.z.array() - w.sigma.array() * rp.array()).matrix();
+      add_jt(ds, 1.0, w.r1);
+      w.u = w.r1;
+      w.llt.solveInPlace(w.u);
+      if (p > 0) {
+        w.rhs_p = -hres;
+        w.rhs_p.noalias() -= w.eq_jac * w.u;
+        dy = w.rhs_p;
+        w.llt_schur.solveInPlace(dy);
+        dx = w.u;
+        dx.noalias() += w.v_np * dy;
+      } else {
+        dx = w.u;
+      }
+      if (m > 0) ds.head(m).noalias() = w.jac * dx;
+      for (int k = 0; k < nb; ++k) ds[m + k] = w.bound_sign[k] * dx[w.bound_index[k]];
+      ds += rp;
+    };
+    primal_step(w.r_p, w.h, w.dx, w.ds, w.dy);
+    w.dz = (mu / w.s.array() - w.z.array() - w.sigma.array() * w.ds.array()).matrix();
+    if (!w.dx.allFinite() || !w.ds.allFinite() || !w.dz.allFinite()) {
+      result.message.assign("non-finite Newton step");
+      status = Status::kNumericalFailure;
+      break;
+    }
+
+    // Fraction to the boundary (W&B Eq. 15).
+    const double tau = std::max(kTauMin, 1.0 - mu);
+    double alpha_p = 1.0, alpha_d = 1.0;
+    for (int i = 0; i < mt; ++i) {
+      if (w.ds[i] < 0.0) alpha_p = std::min(alpha_p, -tau * w.s[i] / w.ds[i]);
+      if (w.dz[i] < 0.0) alpha_d = std::min(alpha_d, -tau * w.z[i] / w.dz[i]);
+    }
+
+    // ℓ1 merit function and its directional derivative along the Newton step.
+    double theta0 = m > 0 ? w.r_p.head(m).lpNorm<1>() : 0.0;
+    if (p > 0) theta0 += w.h.lpNorm<1>();
+    double barrier0 = 0.0, dbarrier = 0.0;
+    for (int i = 0; i < mt; ++i) {
+      barrier0 -= std::log(w.s[i]);
+      dbarrier -= w.ds[i] / w.s[i];
+    }
+    const double gdx = w.grad.dot(w.dx) + mu * dbarrier;
+    if (theta0 > 0.0) {
+      // N&W Eq. 18.36 with σ = 0: ν ≥ ∇φ_μᵀd / ((1 − ρ) θ) makes Dφ ≤ −ρ ν θ. (σ = 1 would add
+      // ½ dᵀ(W + Σ)d, which is huge when the slacks of violated constraints are small.)
+      const double nu_trial = gdx / ((1.0 - kPenaltyRho) * theta0);
+      if (nu < nu_trial) nu = nu_trial + 1.0;
+    }
+    if (nu > kPenaltyMax) {
+      result.message.assign("penalty parameter exceeded 1e12: constraints look incompatible");
+      status = Status::kLocallyInfeasible;
+      break;
+    }
+    const double phi0 = f + mu * barrier0 + nu * theta0;
+    const double dphi = gdx - nu * theta0;
+
+    // Backtracking (Armijo) on φ, with one second-order correction (W&B Section 2.4) when the
+    // first trial is rejected: it removes the Maratos effect of curved constraints.
+    auto merit_at_trial = [&](double& f_out) -> double {
+      f_out = eval_values(w.x_trial);
+      if (!std::isfinite(f_out)) return kInfinity;
+      double theta = 0.0, barrier = 0.0;
+      for (int i = 0; i < m; ++i) theta += std::abs(w.c_trial[i] - w.s_trial[i]);
+      if (p > 0) theta += w.h_trial.lpNorm<1>();
+      for (int k = 0; k < nb; ++k) {
+        // Bound slacks recomputed from x (they are x − l exactly).
+        const double sb = w.bound_sign[k] * (w.x_trial[w.bound_index[k]] - w.bound_value[k]);
+        if (!(sb > 0.0)) return kInfinity;
+        w.s_trial[m + k] = sb;
+      }
+      for (int i = 0; i < mt; ++i) barrier -= std::log(w.s_trial[i]);
+      return f_out + mu * barrier + nu * theta;
+    };
+    // Allowance for rounding in φ (sums of up to m logarithms), so that the last steps of a
+    // converging solve are not rejected by noise.
+    const double armijo_slack = 1e-13 * (1.0 + std::abs(f) + mu * std::abs(barrier0) + nu * theta0);
+    double alpha = alpha_p;
+    bool accepted = false;
+    double f_trial = 0.0;
+    for (int bt = 0; bt < kMaxBacktracks; ++bt) {
+      w.x_trial = w.x + alpha * w.dx;
+      w.s_trial = w.s + alpha * w.ds;
+      const double phi = merit_at_trial(f_trial);
+      if (phi <= phi0 + kArmijo * alpha * std::min(dphi, 0.0) + armijo_slack) {
+        accepted = true;
+        break;
+      }
+      if (bt == 0 && std::isfinite(phi) && mt + p > 0) {
+        // Second-order correction: residual c^soc = α r_p + (c(x_t) − s_t) (W&B Eq. 27).
+        w.rp2 = alpha * w.r_p;
+        for (int i = 0; i < m; ++i) w.rp2[i] += w.c_trial[i] - w.s_trial[i];
+        if (p > 0) w.h2 = alpha * w.h + w.h_trial;
+        primal_step(w.rp2, w.h2, w.dx2, w.ds2, w.dy2);
+        double alpha_soc = 1.0;
+        for (int i = 0; i < mt; ++i)
+          if (w.ds2[i] < 0.0) alpha_soc = std::min(alpha_soc, -tau * w.s[i] / w.ds2[i]);
+        w.x_trial = w.x + alpha_soc * w.dx2;
+        w.s_trial = w.s + alpha_soc * w.ds2;
+        const double phi_soc = merit_at_trial(f_trial);
+        if (phi_soc <= phi0 + kArmijo * alpha * std::min(dphi, 0.0) + armijo_slack) {
+          w.dx = w.dx2;
+          w.ds = w.ds2;
+          if (p > 0) w.dy = w.dy2;
+          alpha = alpha_soc;
+          accepted = true;
+          break;
+        }
+      }
+      alpha *= 0.5;
+    }
+    if (!accepted) {
+      if (recoveries < kMaxRecoveries) {
+        // Retry with a more gradient-like step (heavier regularisation).
+        ++recoveries;
+        delta_floor = std::max(1e-4, 100.0 * std::max(delta_floor, delta));
+        continue;
+      }
+      result.message.assign("line search failed to decrease the merit function");
+      status = result.max_violation > opt.constraint_tolerance && infeasible_stall > 0
+                   ? Status::kLocallyInfeasible
+                   : Status::kNumericalFailure;
+      break;
+    }
+    // Levenberg–Marquardt-style adaptation of a regularisation floor (a trust-region surrogate):
+    // heavy backtracking means the Newton model is poor over the step, so the next steps are
+    // regularised; full steps relax the floor again.
+    {
+      const double diag = 1.0 + w.kkt.diagonal().cwiseAbs().maxCoeff();
+      // Capped at μ·diag so that it vanishes as μ → 0 and fast local convergence is kept.
+      if (alpha < 0.25 * alpha_p)
+        delta_floor = std::min(std::max(4.0 * delta_floor, 1e-3 * diag), mu * diag);
+      else if (alpha >= 0.9 * alpha_p)
+        delta_floor *= 0.25;
+      if (delta_floor < 1e-8 * diag) delta_floor = 0.0;
+    }
+
+    if (opt.verbosity > 0)
+      std::fprintf(stderr,
+                   "ipm %3d f %+.6e kkt %.2e viol %.2e mu %.1e nu %.1e delta %.1e |dx| %.2e "
+                   "alpha %.2e/%.2e (max %.2e) dphi %.2e theta0 %.2e\n",
+                   result.iterations, f, kkt0, result.max_violation, mu, nu, delta,
+                   w.dx.lpNorm<Eigen::Infinity>(), alpha, alpha_d, alpha_p, dphi, theta0);
+    // Accept: primal step α, dual step α_d (W&B Eq. 14), equality multipliers with α.
+    w.x = w.x_trial;
+    w.s = w.s_trial;
+    w.z += alpha_d * w.dz;
+    if (p > 0) w.y += alpha * w.dy;
+    f = eval_derivatives();
+    if (!std::isfinite(f)) {
+      result.message.assign("non-finite derivatives at an accepted point");
+      status = Status::kNumericalFailure;
+      break;
+    }
+    for (int i = 0; i < m; ++i) w.s[i] = std::max(w.s[i], w.g[i]);  // slack reset
+    for (int k = 0; k < nb; ++k) w.s[m + k] = w.g[m + k];
+    // Multiplier safeguard (W&B Eq. 16).
+    for (int i = 0; i < mt; ++i)
+      w.z[i] = std::clamp(w.z[i], mu / (kKappaSigma * w.s[i]), kKappaSigma * mu / w.s[i]);
+  }
+
+  // ---- result
+  // -------------------------------------------------------------------------------------
+  result.x = w.x;
+  result.objective = f;
+  result.kkt_error = kkt0;
+  result.max_violation = violation_at(w.g, w.h);
+  result.multipliers.inequality = w.z.head(m);
+  result.multipliers.equality = w.y;
+  result.multipliers.lower_bound.setZero();
+  result.multipliers.upper_bound.setZero();
+  for (int k = 0; k < nb; ++k) {
+    if (w.bound_sign[k] > 0)
+      result.multipliers.lower_bound[w.bound_index[k]] = w.z[m + k];
+    else
+      result.multipliers.upper_bound[w.bound_index[k]] = w.z[m + k];
+  }
+  switch (status) {
+    case Status::kConverged:
+      set_message(result, "converged: scaled KKT error %.3g, max violation %.3g", kkt0,
+                  result.max_violation);
+      break;
+    case Status::kMaxIterations:
+      set_message(result, "iteration limit %g reached (scaled KKT error %.3g)",
+                  static_cast<double>(opt.max_iterations), kkt0);
+      break;
+    case Status::kTimeLimit:
+      set_message(result, "time limit %g s reached (scaled KKT error %.3g)", opt.time_limit, kkt0);
+      break;
+    case Status::kLocallyInfeasible:
+      if (result.message.empty() || infeasible_stall >= kInfeasStallIterations)
+        set_message(result,
+                    "locally infeasible: stationary point of the constraint violation, max "
+                    "violation %.3g",
+                    result.max_violation);
+      break;
+    default:
+      break;
+  }
+  finish(status);
+}
+
+}  // namespace vigil::solver

@@ -1,0 +1,273 @@
+// Flight and monitoring problems (problems/trajectory_problem.hpp): boundary conditions are exact,
+// constraint values are the Bernstein coefficients of the exact constraint polynomials on each
+// piece, and every derivative matches finite differences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "vigil/bernstein/curve.hpp"
+#include "vigil/problems/dubins.hpp"
+#include "vigil/problems/trajectory_problem.hpp"
+
+namespace vp = vigil::problems;
+namespace vb = vigil::bernstein;
+
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+constexpr double kBoundary = 1e-9;    // m, m/s, m/s², rad/s: fixed control points are exact
+constexpr double kFiniteDiff = 1e-5;  // relative
+
+vb::Curve2d moving_target(double t0, double tf, Eigen::Vector2d p0, Eigen::Vector2d v) {
+  vb::Curve2d::ControlPoints c(2, 2);
+  c.col(0) = p0 + v * t0;
+  c.col(1) = p0 + v * tf;
+  return vb::Curve2d(c, t0, tf);
+}
+
+vp::FlightSpec paper_flight(int uav, double alpha) {
+  vp::FlightSpec f;
+  f.start = vp::UavState::from_heading(0.0, Eigen::Vector2d(0.0, 25.0 * uav), 0.0, 3.0, 0.0);
+  f.tf = 30.0 + 10.0 * uav;
+  f.target = moving_target(-1.0, 200.0, {25.0, 25.0}, {3.0, 0.0});
+  f.entry_angle = alpha;
+  return f;
+}
+
+void check_derivatives(vp::TrajectoryProblem& p, const vp::Vector& x) {
+  const int n = p.num_variables(), m = p.num_constraints();
+  vp::Vector grad(n), c(m), cp(m), cm(m);
+  vp::Matrix jac(m, n), hess(n, n), jp(m, n), jm(m, n);
+  p.objective_gradient(x, grad);
+  p.constraints_jacobian(x, c, jac);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  vp::Vector w(m), wh(0);
+  for (int i = 0; i < m; ++i) w[i] = u(rng);
+  const double sigma = 0.7;
+  p.lagrangian_hessian(x, sigma, w, wh, hess);
+  const double h = 1e-5;
+  vp::Vector gp(n), gm(n);
+  for (int k = 0; k < n; ++k) {
+    vp::Vector xp = x, xm = x;
+    xp[k] += h;
+    xm[k] -= h;
+    const double fd = (p.objective(xp) - p.objective(xm)) / (2 * h);
+    EXPECT_NEAR(grad[k], fd, kFiniteDiff * (1 + std::abs(fd))) << "objective, variable " << k;
+    p.constraints(xp, cp);
+    p.constraints(xm, cm);
+    for (int i = 0; i < m; ++i) {
+      const double fdc = (cp[i] - cm[i]) / (2 * h);
+      ASSERT_NEAR(jac(i, k), fdc, kFiniteDiff * (1 + std::abs(fdc)))
+          << "constraint " << i << " variable " << k;
+    }
+    // Hessian of the Lagrangian σ f + wᵀc from differences of its gradient.
+    p.objective_gradient(xp, gp);
+    p.objective_gradient(xm, gm);
+    p.constraints_jacobian(xp, cp, jp);
+    p.constraints_jacobian(xm, cm, jm);
+    const vp::Vector fdh = (sigma * (gp - gm) + (jp - jm).transpose() * w) / (2 * h);
+    for (int r = 0; r < n; ++r)
+      EXPECT_NEAR(hess(r, k), fdh[r], kFiniteDiff * (1 + std::abs(fdh[r])))
+          << "hessian " << r << "," << k;
+  }
+}
+
+}  // namespace
+
+TEST(ProblemsTrajectory, FlightBoundaryConditionsAreExact) {
+  for (int uav = 0; uav < 3; ++uav) {
+    for (double alpha : {0.0, 1.3, kPi, 4.4}) {
+      vp::FlightSpec f = paper_flight(uav, alpha);
+      f.start = vp::UavState::from_heading(0.0, Eigen::Vector2d(0.0, 25.0 * uav), 0.4, 3.5, 0.2);
+      const vp::TrajectoryProblem p = vp::make_flight_problem(f);
+      std::mt19937_64 rng(uav);
+      std::normal_distribution<double> g(0.0, 30.0);
+      vp::Vector x = p.initial_guess();
+      for (int i = 0; i < x.size(); ++i) x[i] += g(rng);  // any x
+      const vb::Curve2d tr = p.trajectory(x);
+      // Start: position, velocity, acceleration (hence speed, heading, turn rate) of the state.
+      EXPECT_LE((tr(0.0) - f.start.position).norm(), kBoundary);
+      EXPECT_LE((tr.derivative_at(0.0, 1) - f.start.velocity).norm(), kBoundary);
+      EXPECT_LE((tr.derivative_at(0.0, 2) - f.start.acceleration).norm(), 1e-9 * 100);
+      // End: on the circle at α, facing the predicted target, at the monitoring speed, turning with
+      // the line of sight.
+      const Eigen::Vector2d u(std::cos(alpha), std::sin(alpha));
+      const Eigen::Vector2d e = f.target(f.tf);
+      EXPECT_LE((tr(f.tf) - (e - f.outer_radius * u)).norm(), 1e-9 * 100);
+      EXPECT_LE((tr.derivative_at(f.tf, 1) - f.monitoring_speed * u).norm(), kBoundary * 10);
+      const Eigen::Vector2d v = tr.derivative_at(f.tf, 1), a = tr.derivative_at(f.tf, 2);
+      const double omega = (v.x() * a.y() - v.y() * a.x()) / v.squaredNorm();
+      const Eigen::Vector2d edot = f.target.derivative_at(f.tf, 1);
+      const double los_rate = (u.x() * edot.y() - u.y() * edot.x()) / f.outer_radius;
+      EXPECT_NEAR(omega, los_rate, 1e-9);
+    }
+  }
+}
+
+TEST(ProblemsTrajectory, ConstraintValuesAreTheExactPolynomialCoefficients) {
+  vp::FlightSpec f = paper_flight(1, 2.0);
+  vp::Broadcast other;
+  other.uav = 0;
+  vb::Curve2d::ControlPoints oc(2, 4);
+  oc << 0, 30, 60, 90, 0, 10, 40, 20;
+  other.trajectory = vb::Curve2d(oc, 5.0, 35.0);
+  f.others.push_back(other);
+  vp::FormulationOptions opt;
+  opt.pieces = 3;
+  opt.backoff = 0.0;
+  const vp::TrajectoryProblem p = vp::make_flight_problem(f, opt);
+  vp::Vector x = p.initial_guess();
+  x[0] += 3.0;
+  const vb::Curve2d tr = p.trajectory(x);
+  vp::Vector c(p.num_constraints());
+  vp::TrajectoryProblem q = p;
+  q.constraints(x, c);
+  // Every value is a Bernstein coefficient of the corresponding exact polynomial on its piece.
+  int checked = 0;
+  for (const auto& b : p.blocks()) {
+    std::vector<double> exact;
+    auto pieces = [&](double lo, double hi) {
+      std::vector<std::pair<double, double>> out;
+      for (int i = 0; i < opt.pieces; ++i)
+        out.emplace_back(lo + (hi - lo) * i / opt.pieces,
+                         i + 1 == opt.pieces ? hi : lo + (hi - lo) * (i + 1) / opt.pieces);
+      return out;
+    };
+    const auto& L = f.limits;
+    if (b.kind == vp::ConstraintKind::kSpeedMin || b.kind == vp::ConstraintKind::kSpeedMax ||
+        b.kind == vp::ConstraintKind::kTurnRate) {
+      for (auto [a, e] : pieces(p.t0(), p.tf())) {
+        const auto v = tr.restrict(a, e).derivative();
+        const auto s = vb::squared_norm(v);
+        const auto cr = vb::cross(v, v.derivative())->elevate_to(s.degree());
+        for (int k = 0; k <= s.degree(); ++k) {
+          const double sk = s.control_points()(0, k), xk = cr.control_points()(0, k);
+          const double vmax2 = L.speed_max * L.speed_max;
+          if (b.kind == vp::ConstraintKind::kSpeedMin)
+            exact.push_back((sk - L.speed_min * L.speed_min) / vmax2);
+          if (b.kind == vp::ConstraintKind::kSpeedMax) exact.push_back((vmax2 - sk) / vmax2);
+          if (b.kind == vp::ConstraintKind::kTurnRate) {
+            exact.push_back((L.turn_rate_max * sk - xk) / (L.turn_rate_max * vmax2));
+            exact.push_back((L.turn_rate_max * sk + xk) / (L.turn_rate_max * vmax2));
+          }
+        }
+      }
+    }
+    // Each reported value must be one of the exact coefficients of its kind (fixed ones are
+    // dropped).
+    if (exact.empty()) continue;
+    for (int i = b.first; i < b.first + b.count; ++i) {
+      double best = 1e300;
+      for (double e : exact) best = std::min(best, std::abs(e - c[i]));
+      EXPECT_LE(best, 1e-10) << vp::to_string(b.kind) << " row " << i;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(ProblemsTrajectory, FlightDerivativesMatchFiniteDifferences) {
+  vp::FlightSpec f = paper_flight(2, 5.0);
+  vp::Broadcast other;
+  vb::Curve2d::ControlPoints oc(2, 3);
+  oc << 0, 20, 40, 50, 30, 10;
+  other.trajectory = vb::Curve2d(oc, 0.0, 50.0);
+  f.others.push_back(other);
+  vp::TrajectoryProblem p = vp::make_flight_problem(f);
+  check_derivatives(p, p.initial_guess());
+}
+
+TEST(ProblemsTrajectory, MonitoringDerivativesMatchFiniteDifferences) {
+  vp::MonitoringSpec m;
+  m.start = vp::UavState::from_heading(30.0, Eigen::Vector2d(-40.0, 10.0), 0.2, 3.0, 0.05);
+  m.tf = 40.0;
+  m.target = moving_target(0.0, 100.0, {25.0, 25.0}, {3.0, 0.0});
+  vp::TrajectoryProblem p = vp::make_monitoring_problem(m);
+  EXPECT_EQ(p.num_variables(), 2 * (vp::FormulationOptions{}.degree - 2));
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 2.0);
+  vp::Vector x = p.initial_guess();
+  for (int i = 0; i < x.size(); ++i) x[i] += g(rng);
+  check_derivatives(p, x);
+  bool has_camera = false;
+  for (const auto& b : p.blocks()) has_camera = has_camera || b.kind == vp::ConstraintKind::kCamera;
+  EXPECT_TRUE(has_camera);
+}
+
+TEST(ProblemsTrajectory, InvalidSpecsAreRejectedWithTheField) {
+  vp::FlightSpec f = paper_flight(0, 1.0);
+  f.limits.speed_min = 12.0;
+  try {
+    (void)vp::make_flight_problem(f);
+    FAIL() << "expected invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("speed_max"), std::string::npos) << e.what();
+  }
+  f = paper_flight(0, 1.0);
+  f.tf = -1.0;
+  EXPECT_THROW((void)vp::make_flight_problem(f), std::invalid_argument);
+  f = paper_flight(0, 1.0);
+  f.target = moving_target(5.0, 10.0, {0, 0}, {0, 0});  // does not cover [0, 30]
+  EXPECT_THROW((void)vp::make_flight_problem(f), std::invalid_argument);
+  vp::FormulationOptions o;
+  o.degree = 5;  // a flight needs 6
+  EXPECT_THROW((void)vp::make_flight_problem(paper_flight(0, 1.0), o), std::invalid_argument);
+  vp::MonitoringSpec m;
+  m.start =
+      vp::UavState::from_heading(30.0, Eigen::Vector2d(-40.0, 10.0), 0.2, 0.0, 0.0);  // speed 0
+  m.tf = 40.0;
+  m.target = moving_target(0.0, 100.0, {25.0, 25.0}, {0.0, 0.0});
+  try {
+    (void)vp::make_monitoring_problem(m);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("speed"), std::string::npos);
+  }
+}
+
+TEST(ProblemsTrajectory, StartStatesThatViolateAConstraintAreReported) {
+  // Starting inside the no-fly zone: the fixed first coefficient is negative.
+  vp::MonitoringSpec m;
+  m.start = vp::UavState::from_heading(30.0, Eigen::Vector2d(24.0, 25.0), 0.0, 3.0, 0.0);
+  m.tf = 40.0;
+  m.target = moving_target(0.0, 100.0, {25.0, 25.0}, {0.0, 0.0});
+  const vp::TrajectoryProblem p = vp::make_monitoring_problem(m);
+  bool no_fly = false;
+  for (const auto& v : p.start_violations())
+    no_fly = no_fly || v.kind == vp::ConstraintKind::kNoFly;
+  EXPECT_TRUE(no_fly);
+}
+
+TEST(Dubins, ShortestPathsReachTheGoalPose) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-100.0, 100.0), h(-kPi, kPi), r(1.0, 20.0);
+  std::array<int, 6> used{};
+  for (int i = 0; i < 5000; ++i) {
+    const Eigen::Vector2d p0(u(rng), u(rng)), p1(u(rng), u(rng));
+    const double a0 = h(rng), a1 = h(rng), rad = r(rng);
+    const auto path = vp::shortest_dubins(p0, a0, p1, a1, rad);
+    ASSERT_TRUE(path.has_value());
+    const Eigen::Vector3d end = path->at(path->length());
+    EXPECT_LE((end.head<2>() - p1).norm(), 1e-5 * std::max(1.0, (p1 - p0).norm()));
+    EXPECT_NEAR(std::remainder(end.z() - a1, 2 * kPi), 0.0, 1e-6);
+    EXPECT_GE(path->length(), (p1 - p0).norm() - 1e-9);
+    // Continuity along the path: no jump between close arc lengths.
+    for (int s = 1; s <= 50; ++s) {
+      const double s0 = path->length() * (s - 1) / 50, s1 = path->length() * s / 50;
+      EXPECT_LE((path->at(s1).head<2>() - path->at(s0).head<2>()).norm(), s1 - s0 + 1e-9);
+    }
+    const int word = path->kinds[1] == 0 ? (path->kinds[0] > 0 ? (path->kinds[2] > 0 ? 0 : 2)
+                                                               : (path->kinds[2] < 0 ? 1 : 3))
+                                         : (path->kinds[0] < 0 ? 4 : 5);
+    ++used[word];
+  }
+  // A straight line is its own shortest path.
+  const auto line =
+      vp::shortest_dubins({0, 0}, 0.3, {10 * std::cos(0.3), 10 * std::sin(0.3)}, 0.3, 2.0);
+  ASSERT_TRUE(line.has_value());
+  EXPECT_NEAR(line->length(), 10.0, 1e-9);
+  for (int w = 0; w < 4; ++w) EXPECT_GT(used[w], 0) << "word " << w << " never chosen";
+  EXPECT_FALSE(vp::shortest_dubins({0, 0}, std::nan(""), {1, 1}, 0.0, 1.0).has_value());
+}
