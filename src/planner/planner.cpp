@@ -147,6 +147,15 @@ struct Planner::Impl {
     out.solves.push_back(rec);
     return c;
   }
+
+  /// Steps 3–4 of the fallback chain and the final verdict, shared by both kinds of piece: the
+  /// previous plan if it still certifies against `spec`, else a certified safe piece, else
+  /// kNoSafePlan with the least-bad candidate for diagnosis.
+  void fall_back(const PlannerOptions& options, const problems::UavState& start, double tf,
+                 const Curve2d& target, double no_fly_radius, const problems::Limits& limits,
+                 const std::vector<problems::Broadcast>& others,
+                 const std::optional<Curve2d>& previous, const CertificateSpec& spec,
+                 const std::string& what, std::optional<Candidate>& best, PlanResult& out);
 };
 
 namespace {
@@ -193,6 +202,51 @@ MonitoringSpec safe_spec(const problems::UavState& start, double tf, const Curve
 }
 
 }  // namespace
+
+void Planner::Impl::fall_back(const PlannerOptions& options, const problems::UavState& start,
+                              double tf, const Curve2d& target, double no_fly_radius,
+                              const problems::Limits& limits,
+                              const std::vector<problems::Broadcast>& others,
+                              const std::optional<Curve2d>& previous, const CertificateSpec& spec,
+                              const std::string& what, std::optional<Candidate>& best,
+                              PlanResult& out) {
+  if (previous) {
+    Certificate cert = problems::certify(*previous, spec);
+    if (cert.holds) {
+      out.status = PlanStatus::kFallbackPrevious;
+      out.trajectory = *previous;
+      out.certificate = std::move(cert);
+      out.message += "no certified " + what + "; kept the previous plan";
+      return;
+    }
+  }
+  const MonitoringSpec ss = safe_spec(start, tf, target, no_fly_radius, limits, others);
+  const CertificateSpec safe_cspec = certificate_spec(limits, target, no_fly_radius, std::nullopt,
+                                                      others, options.certificate_tolerance);
+  TrajectoryProblem safe = problems::make_monitoring_problem(ss, options.formulation);
+  if (safe.start_violations().empty()) {
+    Candidate c = run(safe, safe.initial_guess(), safe_cspec, options.max_attempts, true, 0.0, out);
+    if (out.solves.back().certified) {
+      out.status = PlanStatus::kFallbackSafe;
+      out.trajectory = std::move(c.trajectory);
+      out.certificate = std::move(c.certificate);
+      out.cost = c.cost;
+      out.message +=
+          "no certified " + what + "; flying a certified safe piece (no hand-off, no camera)";
+      return;
+    }
+    if (!best || badness(c.certificate) < badness(best->certificate)) best = std::move(c);
+  }
+  out.status = PlanStatus::kNoSafePlan;
+  if (best) {
+    out.trajectory = std::move(best->trajectory);
+    out.certificate = std::move(best->certificate);
+    out.entry_angle = best->entry_angle;
+    out.message += "nothing certified; least-bad candidate: " + out.certificate.failures();
+  } else {
+    out.message += "nothing certified";
+  }
+}
 
 PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curve2d>& warm_start,
                                 const std::optional<Curve2d>& previous) {
@@ -243,46 +297,8 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
     }
     consider(std::move(c));
   }
-  // Fallbacks.
-  if (previous) {
-    Certificate cert = problems::certify(*previous, cspec);
-    if (cert.holds) {
-      out.status = PlanStatus::kFallbackPrevious;
-      out.trajectory = *previous;
-      out.certificate = std::move(cert);
-      out.message += "no certified flight; kept the previous plan";
-      out.wall_time = seconds_since(t_start);
-      return out;
-    }
-  }
-  {
-    const MonitoringSpec ss =
-        safe_spec(spec.start, spec.tf, spec.target, spec.no_fly_radius, spec.limits, spec.others);
-    TrajectoryProblem problem = problems::make_monitoring_problem(ss, options_.formulation);
-    if (problem.start_violations().empty()) {
-      Impl::Candidate c = impl_->run(problem, problem.initial_guess(), cspec, options_.max_attempts,
-                                     true, spec.entry_angle, out);
-      if (out.solves.back().certified) {
-        out.status = PlanStatus::kFallbackSafe;
-        out.trajectory = std::move(c.trajectory);
-        out.certificate = std::move(c.certificate);
-        out.cost = c.cost;
-        out.message += "no certified flight to the circle; flying a certified safe piece";
-        out.wall_time = seconds_since(t_start);
-        return out;
-      }
-      consider(std::move(c));
-    }
-  }
-  out.status = PlanStatus::kNoSafePlan;
-  if (best) {
-    out.trajectory = std::move(best->trajectory);
-    out.certificate = std::move(best->certificate);
-    out.entry_angle = best->entry_angle;
-    out.message += "nothing certified; least-bad candidate: " + out.certificate.failures();
-  } else {
-    out.message += "nothing certified";
-  }
+  impl_->fall_back(options_, spec.start, spec.tf, spec.target, spec.no_fly_radius, spec.limits,
+                   spec.others, previous, cspec, "flight", best, out);
   out.wall_time = seconds_since(t_start);
   return out;
 }
@@ -336,49 +352,8 @@ PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
     const auto& v = problem.start_violations().front();
     out.message = std::string("start state violates ") + problems::to_string(v.kind) + "; ";
   }
-  if (previous) {
-    Certificate cert = problems::certify(*previous, cspec);
-    if (cert.holds) {
-      out.status = PlanStatus::kFallbackPrevious;
-      out.trajectory = *previous;
-      out.certificate = std::move(cert);
-      out.message += "no certified monitoring piece; kept the previous plan";
-      out.wall_time = seconds_since(t_start);
-      return out;
-    }
-  }
-  {
-    const MonitoringSpec ss =
-        safe_spec(spec.start, spec.tf, spec.target, spec.no_fly_radius, spec.limits, spec.others);
-    const CertificateSpec safe_cspec =
-        certificate_spec(spec.limits, spec.target, spec.no_fly_radius, std::nullopt, spec.others,
-                         options_.certificate_tolerance);
-    TrajectoryProblem safe = problems::make_monitoring_problem(ss, options_.formulation);
-    if (safe.start_violations().empty()) {
-      Impl::Candidate c =
-          impl_->run(safe, safe.initial_guess(), safe_cspec, options_.max_attempts, true, 0.0, out);
-      if (out.solves.back().certified) {
-        out.status = PlanStatus::kFallbackSafe;
-        out.trajectory = std::move(c.trajectory);
-        out.certificate = std::move(c.certificate);
-        out.cost = c.cost;
-        out.message +=
-            "no certified monitoring piece; flying a certified safe piece (target may leave the "
-            "view)";
-        out.wall_time = seconds_since(t_start);
-        return out;
-      }
-      consider(std::move(c));
-    }
-  }
-  out.status = PlanStatus::kNoSafePlan;
-  if (best) {
-    out.trajectory = std::move(best->trajectory);
-    out.certificate = std::move(best->certificate);
-    out.message += "nothing certified; least-bad candidate: " + out.certificate.failures();
-  } else {
-    out.message += "nothing certified";
-  }
+  impl_->fall_back(options_, spec.start, spec.tf, spec.target, spec.no_fly_radius, spec.limits,
+                   spec.others, previous, cspec, "monitoring piece", best, out);
   out.wall_time = seconds_since(t_start);
   return out;
 }
