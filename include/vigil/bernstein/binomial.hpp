@@ -12,7 +12,8 @@
 namespace vigil::bernstein {
 
 /// Largest n for which binomial(n, k) comes from the precomputed table; beyond it the value is
-/// computed with lgamma (relative error ~1e-13, still far below the rounding of such high degrees).
+/// computed with lgamma and rounded to an integer: relative error ≲ 8u·lgamma(n+1), measured
+/// 2.5e-12 at n ≤ 1000 (exact integers while C(n, k) < ~1e11).
 inline constexpr int kBinomialTableDegree = 256;
 
 /// C(n, k) as a double; 0 when k < 0 or k > n. Thread-safe, allocation-free after first use.
