@@ -22,6 +22,8 @@ constexpr int kMaxPolish = 24;
 constexpr int kNewtonIterations = 12;
 /// Step halvings of the Newton polish before it gives up on a direction.
 constexpr int kMaxHalvings = 6;
+/// Coordinates beyond this magnitude (m) would overflow squared distances: rejected as input.
+constexpr double kMaxCoordinate = 1e150;
 /// GJK lower bounds of a node are computed to this fraction of the search tolerance.
 constexpr double kGjkToleranceFraction = 0.05;
 
@@ -58,10 +60,10 @@ std::optional<std::string> check_view(const char* who, const char* name, int dim
            "] s must be finite with tf > t0";
   for (int k = 0; k <= c.degree; ++k)
     for (int i = 0; i < dim; ++i)
-      if (!std::isfinite(c.cp[k * dim + i]))
+      if (!(std::abs(c.cp[k * dim + i]) <= kMaxCoordinate))
         return std::string(who) + ": curve " + name + " control point " + std::to_string(k) +
                " coordinate " + std::to_string(i) + " is " + num(c.cp[k * dim + i]) +
-               "; control points must be finite";
+               " m; control points must be finite with magnitude <= 1e150";
   return std::nullopt;
 }
 
@@ -76,9 +78,10 @@ std::optional<std::string> check_points(const char* who, const char* name, const
   if (p == nullptr || count < 1)
     return std::string(who) + ": " + name + " needs at least one point";
   for (int i = 0; i < count * dim; ++i)
-    if (!std::isfinite(p[i]))
+    if (!(std::abs(p[i]) <= kMaxCoordinate))
       return std::string(who) + ": " + name + " point " + std::to_string(i / dim) + " coordinate " +
-             std::to_string(i % dim) + " is " + num(p[i]) + "; coordinates must be finite";
+             std::to_string(i % dim) + " is " + num(p[i]) +
+             " m; coordinates must be finite with magnitude <= 1e150";
   return std::nullopt;
 }
 

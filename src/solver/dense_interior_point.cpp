@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 namespace vigil::solver {
 
@@ -27,6 +28,15 @@ constexpr double kArmijo = 1e-4;      // sufficient decrease of the merit functi
 constexpr double kPenaltyRho = 0.1;   // N&W Eq. 18.36
 constexpr double kPenaltyMax = 1e12;  // beyond this the constraints are deemed incompatible
 constexpr int kMaxBacktracks = 40;
+// Filter line search, W&B Sect. 3 (their values).
+constexpr double kGammaTheta = 1e-5;
+constexpr double kGammaPhi = 1e-8;
+constexpr double kGammaAlpha = 0.05;
+constexpr double kSwitchDelta = 1.0;
+constexpr double kSTheta = 1.1;
+constexpr double kSPhi = 2.3;
+constexpr double kThetaMaxFactor = 1e4;
+constexpr double kThetaMinFactor = 1e-4;
 constexpr int kMaxRecoveries = 4;           // line-search failures retried with more regularisation
 constexpr double kInfeasStationary = 1e-6;  // relative stationarity of the infeasibility
 constexpr int kInfeasStallIterations = 4;
@@ -59,6 +69,10 @@ struct DenseInteriorPoint::Workspace {
   Matrix hess, kkt;                                                 // n × n
   Eigen::LLT<Matrix> llt;
   Eigen::LLT<Matrix> llt_schur;
+  struct FilterEntry {
+    double theta, phi;
+  };
+  std::vector<FilterEntry> filter;  // capacity kept between solves
 
   void resize(int n_, int m_, int p_, int nb_) {
     if (n == n_ && m == m_ && p == p_ && nb == nb_) return;
@@ -287,7 +301,11 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
   double delta_last = 0.0;  // last nonzero regularisation (Algorithm IC)
   int infeasible_stall = 0;
   int recoveries = 0;
-  double delta_floor = 0.0;  // raised after a line-search failure
+  double delta_floor = 0.0;                  // raised after a line-search failure
+  double theta_max = -1.0, theta_min = 0.0;  // set from θ at the first iteration
+  w.filter.clear();
+  if (w.filter.capacity() < static_cast<size_t>(opt.max_iterations) + 2)
+    w.filter.reserve(static_cast<size_t>(opt.max_iterations) + 2);
   Status status = Status::kMaxIterations;
   double kkt0 = kInfinity;
 
@@ -359,7 +377,8 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     }
     ++result.iterations;
 
-    // Barrier update.
+    // Barrier update; the filter restarts whenever μ changes (W&B Sect. 2.3).
+    const double mu_before = mu;
     if (mt > 0) {
       if (opt.barrier == Options::Barrier::kMonotone) {
         while (mu > mu_min && kkt_error(mu) <= kKappaEpsilon * mu)
@@ -373,6 +392,7 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
         mu = std::max(mu_min, sig * avg);
       }
     }
+    if (mu != mu_before) w.filter.clear();
 
     // Hessian of the Lagrangian f − zᵀc − yᵀh.
     if (m > 0) w.wc = -w.z.head(m);
@@ -476,7 +496,12 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
       if (w.dz[i] < 0.0) alpha_d = std::min(alpha_d, -tau * w.z[i] / w.dz[i]);
     }
 
-    // ℓ1 merit function and its directional derivative along the Newton step.
+    // Line search (W&B Sect. 2.3–2.4): a filter on (θ, φ_μ), θ = ‖c − s‖₁ + ‖h‖₁ the
+    // infeasibility and φ_μ = f − μ Σ log s the barrier objective, with one second-order
+    // correction. Unlike an ℓ1 merit function with a large penalty, the filter does not reject a
+    // good step because the curvature of many nearly inactive constraints adds up to a small
+    // increase of θ. When the filter rejects every trial down to α_min, the ℓ1 merit function
+    // f − μ Σ log s + ν θ decides instead (our substitute for W&B's restoration phase).
     double theta0 = m > 0 ? w.r_p.head(m).lpNorm<1>() : 0.0;
     if (p > 0) theta0 += w.h.lpNorm<1>();
     double barrier0 = 0.0, dbarrier = 0.0;
@@ -484,7 +509,12 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
       barrier0 -= std::log(w.s[i]);
       dbarrier -= w.ds[i] / w.s[i];
     }
-    const double gdx = w.grad.dot(w.dx) + mu * dbarrier;
+    const double gdx = w.grad.dot(w.dx) + mu * dbarrier;  // ∇φ_μᵀ d
+    const double phi0 = f + mu * barrier0;
+    if (theta_max < 0.0) {
+      theta_max = kThetaMaxFactor * std::max(1.0, theta0);
+      theta_min = kThetaMinFactor * std::max(1.0, theta0);
+    }
     if (theta0 > 0.0) {
       // N&W Eq. 18.36 with σ = 0: ν ≥ ∇φ_μᵀd / ((1 − ρ) θ) makes Dφ ≤ −ρ ν θ. (σ = 1 would add
       // ½ dᵀ(W + Σ)d, which is huge when the slacks of violated constraints are small.)
@@ -496,62 +526,131 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
       status = Status::kLocallyInfeasible;
       break;
     }
-    const double phi0 = f + mu * barrier0 + nu * theta0;
-    const double dphi = gdx - nu * theta0;
 
-    // Backtracking (Armijo) on φ, with one second-order correction (W&B Section 2.4) when the
-    // first trial is rejected: it removes the Maratos effect of curved constraints.
-    auto merit_at_trial = [&](double& f_out) -> double {
+    // θ and φ_μ at (x_trial, s_trial); false where undefined (non-finite values, a bound row at or
+    // beyond its bound).
+    auto evaluate_trial = [&](double& f_out, double& theta, double& phi) -> bool {
       f_out = eval_values(w.x_trial);
-      if (!std::isfinite(f_out)) return kInfinity;
-      double theta = 0.0, barrier = 0.0;
-      for (int i = 0; i < m; ++i) theta += std::abs(w.c_trial[i] - w.s_trial[i]);
+      if (!std::isfinite(f_out)) return false;
+      theta = 0.0;
+      double barrier = 0.0;
+      for (int i = 0; i < m; ++i) {
+        // Slack reset inside the line search: s ← max(s, c(x)) lowers both θ and φ_μ, and keeps
+        // the curvature of constraints that the step moves away from their bound out of θ.
+        w.s_trial[i] = std::max(w.s_trial[i], w.c_trial[i]);
+        theta += std::abs(w.c_trial[i] - w.s_trial[i]);
+      }
       if (p > 0) theta += w.h_trial.lpNorm<1>();
       for (int k = 0; k < nb; ++k) {
         // Bound slacks recomputed from x (they are x − l exactly).
         const double sb = w.bound_sign[k] * (w.x_trial[w.bound_index[k]] - w.bound_value[k]);
-        if (!(sb > 0.0)) return kInfinity;
+        if (!(sb > 0.0)) return false;
         w.s_trial[m + k] = sb;
       }
       for (int i = 0; i < mt; ++i) barrier -= std::log(w.s_trial[i]);
-      return f_out + mu * barrier + nu * theta;
+      phi = f_out + mu * barrier;
+      return std::isfinite(phi);
     };
-    // Allowance for rounding in φ (sums of up to m logarithms), so that the last steps of a
+    // Allowance for rounding in φ_μ (sums of up to m logarithms), so that the last steps of a
     // converging solve are not rejected by noise.
     const double armijo_slack = 1e-13 * (1.0 + std::abs(f) + mu * std::abs(barrier0) + nu * theta0);
+    // W&B Eq. 19 (switching condition) and Eq. 23 (smallest step before giving up).
+    auto switching = [&](double a) {
+      return gdx < 0.0 && a * std::pow(-gdx, kSPhi) > kSwitchDelta * std::pow(theta0, kSTheta);
+    };
+    double alpha_min = kGammaAlpha * kGammaTheta;
+    if (gdx < 0.0)
+      alpha_min = kGammaAlpha *
+                  std::min({kGammaTheta, kGammaPhi * theta0 / -gdx,
+                            kSwitchDelta * std::pow(theta0, kSTheta) / std::pow(-gdx, kSPhi)});
+    bool f_type = false;
+    auto acceptable = [&](double a, double theta, double phi) {
+      if (!(theta <= theta_max)) return false;
+      for (const auto& e : w.filter)
+        if (theta >= e.theta && phi >= e.phi) return false;
+      if (theta0 <= theta_min && switching(a)) {
+        f_type = true;  // W&B Eq. 20: Armijo on φ_μ
+        return phi <= phi0 + kArmijo * a * gdx + armijo_slack;
+      }
+      f_type = false;  // W&B Eq. 18: sufficient progress in θ or φ_μ
+      return theta <= (1.0 - kGammaTheta) * theta0 ||
+             phi <= phi0 - kGammaPhi * theta0 + armijo_slack;
+    };
+    // One second-order correction (W&B Eq. 27): residual c^soc = α r_p + (c(x_t) − s_t); leaves
+    // the corrected trial in x_trial/s_trial and returns its step length (0 when unusable).
+    auto second_order_correction = [&](double a) -> double {
+      w.rp2 = a * w.r_p;
+      for (int i = 0; i < m; ++i) w.rp2[i] += w.c_trial[i] - w.s_trial[i];
+      if (p > 0) w.h2 = a * w.h + w.h_trial;
+      primal_step(w.rp2, w.h2, w.dx2, w.ds2, w.dy2);
+      if (!w.dx2.allFinite() || !w.ds2.allFinite()) return 0.0;
+      double alpha_soc = 1.0;
+      for (int i = 0; i < mt; ++i)
+        if (w.ds2[i] < 0.0) alpha_soc = std::min(alpha_soc, -tau * w.s[i] / w.ds2[i]);
+      w.x_trial = w.x + alpha_soc * w.dx2;
+      w.s_trial = w.s + alpha_soc * w.ds2;
+      return alpha_soc;
+    };
+    auto take_soc = [&](double alpha_soc) {
+      w.dx = w.dx2;
+      w.ds = w.ds2;
+      if (p > 0) w.dy = w.dy2;
+      return alpha_soc;
+    };
+
     double alpha = alpha_p;
     bool accepted = false;
-    double f_trial = 0.0;
-    for (int bt = 0; bt < kMaxBacktracks; ++bt) {
+    double f_trial = 0.0, theta_t = 0.0, phi_t = 0.0;
+    for (int bt = 0; bt < kMaxBacktracks && alpha >= alpha_min; ++bt) {
       w.x_trial = w.x + alpha * w.dx;
       w.s_trial = w.s + alpha * w.ds;
-      const double phi = merit_at_trial(f_trial);
-      if (phi <= phi0 + kArmijo * alpha * std::min(dphi, 0.0) + armijo_slack) {
+      const bool defined = evaluate_trial(f_trial, theta_t, phi_t);
+      if (defined && acceptable(alpha, theta_t, phi_t)) {
         accepted = true;
         break;
       }
-      if (bt == 0 && std::isfinite(phi) && mt + p > 0) {
-        // Second-order correction: residual c^soc = α r_p + (c(x_t) − s_t) (W&B Eq. 27).
-        w.rp2 = alpha * w.r_p;
-        for (int i = 0; i < m; ++i) w.rp2[i] += w.c_trial[i] - w.s_trial[i];
-        if (p > 0) w.h2 = alpha * w.h + w.h_trial;
-        primal_step(w.rp2, w.h2, w.dx2, w.ds2, w.dy2);
-        double alpha_soc = 1.0;
-        for (int i = 0; i < mt; ++i)
-          if (w.ds2[i] < 0.0) alpha_soc = std::min(alpha_soc, -tau * w.s[i] / w.ds2[i]);
-        w.x_trial = w.x + alpha_soc * w.dx2;
-        w.s_trial = w.s + alpha_soc * w.ds2;
-        const double phi_soc = merit_at_trial(f_trial);
-        if (phi_soc <= phi0 + kArmijo * alpha * std::min(dphi, 0.0) + armijo_slack) {
-          w.dx = w.dx2;
-          w.ds = w.ds2;
-          if (p > 0) w.dy = w.dy2;
-          alpha = alpha_soc;
+      if (bt == 0 && defined && theta_t >= theta0 && mt + p > 0) {
+        const double alpha_soc = second_order_correction(alpha);
+        if (alpha_soc > 0.0 && evaluate_trial(f_trial, theta_t, phi_t) &&
+            acceptable(alpha, theta_t, phi_t)) {
+          alpha = take_soc(alpha_soc);
           accepted = true;
           break;
         }
       }
       alpha *= 0.5;
+    }
+    if (accepted && !f_type)
+      w.filter.push_back({(1.0 - kGammaTheta) * theta0, phi0 - kGammaPhi * theta0});
+    if (!accepted) {
+      // Fall-back: backtracking (Armijo) on the ℓ1 merit function; a step it accepts restarts the
+      // filter from the point it leaves.
+      const double merit0 = phi0 + nu * theta0;
+      const double dmerit = std::min(gdx - nu * theta0, 0.0);
+      alpha = alpha_p;
+      for (int bt = 0; bt < kMaxBacktracks; ++bt) {
+        w.x_trial = w.x + alpha * w.dx;
+        w.s_trial = w.s + alpha * w.ds;
+        if (evaluate_trial(f_trial, theta_t, phi_t) &&
+            phi_t + nu * theta_t <= merit0 + kArmijo * alpha * dmerit + armijo_slack) {
+          accepted = true;
+          break;
+        }
+        if (bt == 0 && mt + p > 0 && std::isfinite(f_trial)) {
+          const double alpha_soc = second_order_correction(alpha);
+          if (alpha_soc > 0.0 && evaluate_trial(f_trial, theta_t, phi_t) &&
+              phi_t + nu * theta_t <= merit0 + kArmijo * alpha * dmerit + armijo_slack) {
+            alpha = take_soc(alpha_soc);
+            accepted = true;
+            break;
+          }
+        }
+        alpha *= 0.5;
+      }
+      if (accepted) {
+        w.filter.clear();
+        w.filter.push_back({(1.0 - kGammaTheta) * theta0, phi0 - kGammaPhi * theta0});
+      }
     }
     if (!accepted) {
       if (recoveries < kMaxRecoveries) {
@@ -560,7 +659,8 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
         delta_floor = std::max(1e-4, 100.0 * std::max(delta_floor, delta));
         continue;
       }
-      result.message.assign("line search failed to decrease the merit function");
+      result.message.assign(
+          "line search failed: no step acceptable to the filter or the merit function");
       status = result.max_violation > opt.constraint_tolerance && infeasible_stall > 0
                    ? Status::kLocallyInfeasible
                    : Status::kNumericalFailure;
@@ -582,9 +682,10 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     if (opt.verbosity > 0)
       std::fprintf(stderr,
                    "ipm %3d f %+.6e kkt %.2e viol %.2e mu %.1e nu %.1e delta %.1e |dx| %.2e "
-                   "alpha %.2e/%.2e (max %.2e) dphi %.2e theta0 %.2e\n",
+                   "alpha %.2e/%.2e (max %.2e) gdx %.2e theta0 %.2e %s\n",
                    result.iterations, f, kkt0, result.max_violation, mu, nu, delta,
-                   w.dx.lpNorm<Eigen::Infinity>(), alpha, alpha_d, alpha_p, dphi, theta0);
+                   w.dx.lpNorm<Eigen::Infinity>(), alpha, alpha_d, alpha_p, gdx, theta0,
+                   f_type ? "f" : "h");
     // Accept: primal step α, dual step α_d (W&B Eq. 14), equality multipliers with α.
     w.x = w.x_trial;
     w.s = w.s_trial;

@@ -184,15 +184,21 @@ double magnitude_of(const C& c) {
   return c.control_points().cwiseAbs().maxCoeff();
 }
 
-/// Full description of a curve (degree, interval and control points at 17 digits), for failure
-/// messages.
-template <class C>
-std::string describe(const C& c) {
+/// Degree, interval and control points at 17 digits (type-erased, so that the printing code is
+/// compiled once rather than once per curve type).
+inline std::string describe_points(int degree, double t0, double tf,
+                                   const Eigen::MatrixXd& control_points) {
   std::ostringstream os;
   os.precision(17);
-  os << "degree " << c.degree() << " on [" << c.t0() << ", " << c.tf() << "], control points\n"
-     << c.control_points();
+  os << "degree " << degree << " on [" << t0 << ", " << tf << "], control points\n"
+     << control_points;
   return os.str();
+}
+
+/// Full description of a curve, for failure messages.
+template <class C>
+std::string describe(const C& c) {
+  return describe_points(c.degree(), c.t0(), c.tf(), c.control_points());
 }
 
 }  // namespace vigil::test

@@ -198,8 +198,11 @@ void expect_sound(const vb::SeparationCheck& c, double d, const Sampled& ref, Wi
 template <int Dim>
 void temporal_property(Rng& rng, int cases) {
   vb::DistanceOptions opts;
+  int verdicts[3] = {0, 0, 0};  // satisfied, violated, undecided (Verdict order)
   for (int c = 0; c < cases; ++c) {
-    const auto [a, b] = random_pair<Dim>(rng, true);
+    const auto curves = random_pair<Dim>(rng, true);
+    const auto& a = curves.first;
+    const auto& b = curves.second;
     const double mag = magnitude(a, b);
     const Sampled ref = dense_temporal(a, b);
     const vb::Distance d = vb::temporal_distance(a, b, opts);
@@ -220,6 +223,7 @@ void temporal_property(Rng& rng, int cases) {
     for (double th : {d_sat, d_vio, d_near}) {
       const vb::SeparationCheck chk = vb::check_temporal_separation(a, b, th, opts);
       expect_sound(chk, th, ref, witness, slack);
+      ++verdicts[static_cast<int>(chk.verdict)];
       if (th == d_sat) {
         EXPECT_EQ(chk.verdict, vb::Verdict::kSatisfied);
       }
@@ -231,13 +235,19 @@ void temporal_property(Rng& rng, int cases) {
       }
     }
   }
+  // Both certain verdicts occur; near-threshold cases are decided too unless within rounding.
+  EXPECT_GT(verdicts[0], cases / 2);
+  EXPECT_GT(verdicts[1], cases / 2);
 }
 
 template <int Dim>
 void spatial_property(Rng& rng, int cases) {
   vb::DistanceOptions opts;
+  int verdicts[3] = {0, 0, 0};  // satisfied, violated, undecided (Verdict order)
   for (int c = 0; c < cases; ++c) {
-    const auto [a, b] = random_pair<Dim>(rng, false);
+    const auto curves = random_pair<Dim>(rng, false);
+    const auto& a = curves.first;
+    const auto& b = curves.second;
     const double mag = magnitude(a, b);
     const Sampled ref = dense_spatial(a, b);
     const vb::Distance d = vb::spatial_distance(a, b, opts);
@@ -259,6 +269,7 @@ void spatial_property(Rng& rng, int cases) {
     for (double th : {d_sat, d_vio, d_near}) {
       const vb::SeparationCheck chk = vb::check_spatial_separation(a, b, th, opts);
       expect_sound(chk, th, ref, witness, slack);
+      ++verdicts[static_cast<int>(chk.verdict)];
       if (th == d_sat) {
         EXPECT_EQ(chk.verdict, vb::Verdict::kSatisfied);
       }
@@ -270,13 +281,18 @@ void spatial_property(Rng& rng, int cases) {
       }
     }
   }
+  // Both certain verdicts occur; near-threshold cases are decided too unless within rounding.
+  EXPECT_GT(verdicts[0], cases / 2);
+  EXPECT_GT(verdicts[1], cases / 2);
 }
 
 template <int Dim>
 void point_property(Rng& rng, int cases) {
   vb::DistanceOptions opts;
   for (int c = 0; c < cases; ++c) {
-    const auto [a, b] = random_pair<Dim>(rng, true);
+    const auto curves = random_pair<Dim>(rng, true);
+    const auto& a = curves.first;
+    const auto& b = curves.second;
     const Point<Dim> p = b.control_point(0);
     const double mag = magnitude(a, b);
     const Sampled ref =
@@ -376,7 +392,9 @@ TEST(DistanceTest, PolygonContainsDenseMinimum) {
   Rng rng(0xd157a006);
   vb::DistanceOptions opts;
   for (int c = 0; c < kPolygonCases; ++c) {
-    const auto [a, b] = random_pair<2>(rng, true);
+    const auto curves = random_pair<2>(rng, true);
+    const auto& a = curves.first;
+    const auto& b = curves.second;
     const double scale = std::max(
         1e-3,
         (b.control_points().rowwise().maxCoeff() - b.control_points().rowwise().minCoeff()).norm());
@@ -605,6 +623,10 @@ TEST(DistanceTest, DegreeZeroAndOne) {
   EXPECT_NEAR(d.lower, 3.0, kTolerance);
   EXPECT_NEAR(d.upper, 3.0, kTolerance);
   EXPECT_NEAR(d.time_a, 11.0, 1e-3);
+  // Point arguments accept Eigen expressions.
+  EXPECT_NEAR(vb::distance_to_point(seg, Eigen::Vector2d::UnitY() * 3.0).upper, 3.0, kTolerance);
+  EXPECT_EQ(vb::check_clearance(seg, Eigen::Vector2d(1, 1) + Eigen::Vector2d(0, 2), 2.5).verdict,
+            vb::Verdict::kSatisfied);
   // Degree 0 against a segment, spatially.
   const vb::Curve<2, 0> pt(Eigen::Vector2d(5, 1), 0.0, 1.0);
   const vb::Distance sd = vb::spatial_distance(seg, pt);
@@ -629,7 +651,9 @@ TEST(DistanceTest, FixedAndDynamicDegreesAgree) {
 TEST(DistanceTest, FarFromTheOriginAndTranslationInvariance) {
   Rng rng(0xd157a00b);
   for (int c = 0; c < 40; ++c) {
-    const auto [a, b] = random_pair<3>(rng, true);
+    const auto curves = random_pair<3>(rng, true);
+    const auto& a = curves.first;
+    const auto& b = curves.second;
     const Eigen::Vector3d off(3e4, -2e4, 1e3);
     const vb::Distance t0 = vb::temporal_distance(a, b),
                        t1 = vb::temporal_distance(a.translated(off), b.translated(off));
@@ -688,6 +712,12 @@ TEST(DistanceTest, InvalidInputAndLimits) {
   EXPECT_EQ(vb::distance_to_point(a, Eigen::Vector2d(NAN, 0)).status,
             vb::BoundStatus::kInvalidInput);
 
+  Eigen::Matrix<double, 2, 2> huge = la;
+  huge(0, 1) = 1e200;
+  const vb::Curve<2, 1> h(huge, 0.0, 1.0);
+  EXPECT_EQ(vb::spatial_distance(a, h).status, vb::BoundStatus::kInvalidInput);
+  EXPECT_NE(vb::temporal_distance(a, h).message.find("1e150"), std::string::npos);
+
   // d = 0 is trivially satisfied, even for touching curves.
   EXPECT_EQ(vb::check_spatial_separation(a, a, 0.0).verdict, vb::Verdict::kSatisfied);
   EXPECT_EQ(vb::check_temporal_separation(a, a, 0.0).verdict, vb::Verdict::kSatisfied);
@@ -697,7 +727,9 @@ TEST(DistanceTest, InvalidInputAndLimits) {
   vb::DistanceOptions one;
   one.max_iterations = 1;
   for (int k = 0; k < 20; ++k) {
-    const auto [p, q] = random_pair<2>(rng, true);
+    const auto curves = random_pair<2>(rng, true);
+    const auto& p = curves.first;
+    const auto& q = curves.second;
     const Sampled ref = dense_spatial(p, q);
     const vb::Distance d = vb::spatial_distance(p, q, one);
     ASSERT_TRUE(d.bounded());

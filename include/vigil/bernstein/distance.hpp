@@ -29,8 +29,9 @@
 /// difference curve itself is searched with GJK bounds (linear rounding) and the two certified
 /// intervals are intersected (Dim = 2, 3).
 ///
-/// Failure modes: invalid options, a non-finite or negative threshold or radius, no common time
-/// interval, or a dimension without GJK support give status kInvalidInput with a message (verdict
+/// Failure modes: invalid options, a non-finite or negative threshold or radius, a coordinate that
+/// is not finite or beyond 1e150 m (squared distances would overflow), no common time interval,
+/// or a dimension without GJK support give status kInvalidInput with a message (verdict
 /// kUndecided); the iteration limit gives kToleranceNotReached with a valid but wider interval.
 /// Nothing throws. Computation is allocation-free once the per-thread workspace is warm.
 ///
@@ -176,6 +177,10 @@ Distance temporal_distance(const Curve<Dim, D1>& a, const Curve<Dim, D2>& b,
 /// sub-curve end points (Property A.1) and the points at the parameters given by GJK's
 /// closest-point weights, polished by a projected Newton iteration on ‖a(s) − b(t)‖². Stops when
 /// upper − lower ≤ tolerance. time_a, time_b: the closest pair found.
+/// Cost: typically 5–30 subdivisions (≈ 5–30 µs for two degree-10 curves in 2-D); a nearly
+/// degenerate minimum (paths locally parallel along a stretch) needs O(1/√tolerance) of them,
+/// since the hull bounds converge quadratically in the sub-curve length. max_iterations caps it
+/// (status kToleranceNotReached, interval still valid).
 template <int Dim, int D1, int D2>
 Distance spatial_distance(const Curve<Dim, D1>& a, const Curve<Dim, D2>& b,
                           const DistanceOptions& options = {}) {
