@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "support/planning_cases.hpp"
+#include "vigil/planner/planner.hpp"
 #include "vigil/problems/certificate.hpp"
 #include "vigil/solver/dense_interior_point.hpp"
 #include "vigil/solver/nlopt_slsqp.hpp"
@@ -57,7 +58,8 @@ void run_one(vs::Solver& solver, vp::TrajectoryProblem& problem, const Spec& spe
   if (camera) cs.camera_half_angle = 0.1745;
   cs.others = spec.others;
   const auto t0 = std::chrono::steady_clock::now();
-  vs::Result r = solver.solve(problem, problem.initial_guess());
+  vs::Result r;
+  vp::solve(solver, problem, problem.initial_guess(), nullptr, r);
   const vp::Certificate cert = vp::certify(problem.trajectory(r.x), cs);
   row.ms.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() *
                    1e3);
@@ -110,6 +112,35 @@ int main(int argc, char** argv) {
     }
     print("flight", name.c_str(), flight);
     print("monitoring", name.c_str(), monitoring);
+  }
+  // The planner as a mission uses it: retries (time-warped start guesses, rotated entry angles,
+  // the backup back end) and the certified fallbacks. "certified" = status success; the rest
+  // ended in a certified fallback unless counted under "unsafe".
+  {
+    Row flight, monitoring;
+    int unsafe_f = 0, unsafe_m = 0;
+    vigil::planner::Planner planner;
+    std::mt19937_64 rng(seed);
+    auto record = [](const vigil::planner::PlanResult& r, Row& row, int& unsafe) {
+      row.ms.push_back(r.wall_time * 1e3);
+      row.iterations.push_back(r.iterations);
+      row.certified += r.status == vigil::planner::PlanStatus::kSuccess;
+      row.converged += r.flyable();
+      unsafe += !r.flyable();
+    };
+    for (int i = 0; i < cases; ++i) {
+      const vp::FlightSpec f = vigil::testing::random_flight(rng);
+      record(planner.plan_flight(f), flight, unsafe_f);
+      const vp::MonitoringSpec m = vigil::testing::random_monitoring(rng);
+      record(planner.plan_monitoring(m), monitoring, unsafe_m);
+    }
+    print("flight", "planner (ipm+retries)", flight);
+    print("monitoring", "planner (ipm+retries)", monitoring);
+    std::printf(
+        "\nplanner rows: wall time includes building the problems, every retry and the "
+        "certificates; \"converged\" = flyable (success or certified fallback); no safe plan: "
+        "%d flights, %d monitoring pieces\n",
+        unsafe_f, unsafe_m);
   }
   return 0;
 }

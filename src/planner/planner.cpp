@@ -118,7 +118,7 @@ struct Planner::Impl {
   Candidate run_with(solver::Solver& solver, Backend kind, TrajectoryProblem& problem,
                      const Eigen::VectorXd& x0, const CertificateSpec& cspec, int attempt,
                      bool fallback, double entry_angle, PlanResult& out) {
-    solver.solve(problem, x0, nullptr, result);
+    problems::solve(solver, problem, x0, nullptr, result);
     SolveRecord rec;
     rec.backend = kind;
     rec.attempt = attempt;
@@ -267,23 +267,34 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
   auto consider = [&](Impl::Candidate c) {
     if (!best || badness(c.certificate) < badness(best->certificate)) best = std::move(c);
   };
+  // Attempts: the requested entry angle α from the problem's start guess and then from its
+  // alternative guesses (the same path, time-warped), then α + δ, α − δ, α + 2δ, … from the
+  // start guess.
+  std::optional<TrajectoryProblem> problem;
+  int angle_index = -1;
   for (int attempt = 0; attempt < options_.max_attempts; ++attempt) {
-    // α, α + δ, α − δ, α + 2δ, …
-    const int k = (attempt + 1) / 2;
+    const int variants = problem ? 1 + static_cast<int>(problem->alternative_guesses().size()) : 1;
+    const int want_angle = attempt < variants ? 0 : attempt - variants + 1;
+    const int variant = want_angle == 0 ? attempt : 0;
+    const int k = (want_angle + 1) / 2;
     const double alpha =
-        spec.entry_angle + (attempt % 2 == 1 ? 1 : -1) * k * options_.retry_angle_step;
-    FlightSpec s = spec;
-    s.entry_angle = alpha;
-    TrajectoryProblem problem = problems::make_flight_problem(s, options_.formulation);
-    if (!problem.start_violations().empty()) {
-      const auto& v = problem.start_violations().front();
+        spec.entry_angle + (want_angle % 2 == 1 ? 1 : -1) * k * options_.retry_angle_step;
+    if (want_angle != angle_index) {
+      FlightSpec s = spec;
+      s.entry_angle = alpha;
+      problem.emplace(problems::make_flight_problem(s, options_.formulation));
+      angle_index = want_angle;
+    }
+    if (!problem->start_violations().empty()) {
+      const auto& v = problem->start_violations().front();
       out.message = std::string("start state violates ") + problems::to_string(v.kind) + "; ";
       break;  // no entry angle changes the start
     }
-    Eigen::VectorXd x0 = problem.initial_guess();
-    if (attempt == 0 && warm_start && warm_start->degree() == problem.degree())
-      x0 = problem.decision_from(*warm_start);
-    Impl::Candidate c = impl_->run(problem, x0, cspec, attempt, false, alpha, out);
+    Eigen::VectorXd x0 =
+        variant == 0 ? problem->initial_guess() : problem->alternative_guesses()[variant - 1];
+    if (attempt == 0 && warm_start && warm_start->degree() == problem->degree())
+      x0 = problem->decision_from(*warm_start);
+    Impl::Candidate c = impl_->run(*problem, x0, cspec, attempt, false, alpha, out);
     if (out.solves.back().certified) {
       out.status = PlanStatus::kSuccess;
       out.trajectory = std::move(c.trajectory);
@@ -291,7 +302,7 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
       out.cost = c.cost;
       out.entry_angle = alpha;
       out.message =
-          attempt == 0 ? "" : "entry angle rotated by " + num(alpha - spec.entry_angle) + " rad";
+          want_angle == 0 ? "" : "entry angle rotated by " + num(alpha - spec.entry_angle) + " rad";
       out.wall_time = seconds_since(t_start);
       return out;
     }

@@ -1,5 +1,6 @@
 #include "vigil/problems/quadratic.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -98,6 +99,20 @@ QuadraticFamily QuadraticFamily::product(const AffinePolynomial& f, const Affine
   p.df = f.alpha().topRows(f.nx()).transpose();
   p.dg = g.alpha().topRows(g.nx()).transpose();
   p.square = p.f.rows() == p.g.rows() && p.f.cols() == p.g.cols() && p.f == p.g;
+  auto range = [nx = f.nx()](const Matrix& a, int& lo, int& hi) {
+    lo = nx;
+    hi = 0;
+    for (int c = 0; c < nx; ++c)
+      if (a.row(c).cwiseAbs().maxCoeff() != 0.0) {
+        lo = std::min(lo, c);
+        hi = c + 1;
+      }
+    if (hi == 0) lo = 0;
+  };
+  p.f0 = p.f.row(f.nx()).transpose();
+  p.g0 = p.g.row(g.nx()).transpose();
+  range(p.f, p.f_lo, p.f_hi);
+  range(p.g, p.g_lo, p.g_hi);
   p.w.resize(m + 1, n + 1);
   for (int j = 0; j <= m; ++j)
     for (int i = 0; i <= n; ++i)
@@ -124,7 +139,9 @@ int QuadraticFamily::find_product(const Product& p) const {
   for (size_t i = 0; i < products_.size(); ++i) {
     const Product& q = products_[i];
     auto same = [](const Matrix& a, const Matrix& b) {
-      return a.rows() == b.rows() && a.cols() == b.cols() && a == b;
+      // std::equal stops at the first difference (usually the constant row's first entries).
+      return a.rows() == b.rows() && a.cols() == b.cols() &&
+             std::equal(a.data(), a.data() + a.size(), b.data());
     };
     if ((same(q.f, p.f) && same(q.g, p.g)) || (same(q.f, p.g) && same(q.g, p.f)))
       return static_cast<int>(i);
@@ -238,9 +255,29 @@ Matrix QuadraticFamily::dense_block(int k) const {
 }
 
 bool QuadraticFamily::is_constant(int k) const {
-  const Matrix q = dense_block(k);
-  return q.topLeftCorner(nx_, nx_).cwiseAbs().maxCoeff() == 0.0 &&
-         q.col(nx_).head(nx_).cwiseAbs().maxCoeff() == 0.0;
+  if (k < 0 || k >= size())
+    throw std::invalid_argument("QuadraticFamily::is_constant: index " + std::to_string(k) +
+                                " out of range");
+  // Structural test (no expansion): every term w·f_j·g_i of the function must have two factor
+  // coefficients independent of x, or one that is identically zero. Cancellation between terms
+  // is not detected (such a function is reported as depending on x, which is harmless).
+  auto depends = [](const RowMatrix& grad, int j) { return !grad.row(j).isZero(0.0); };
+  for (const Entry& e : rows_[k]) {
+    if (e.c == 0.0) continue;
+    for (const Product& p : products_) {
+      const int row = e.index - p.offset;
+      if (row < 0 || row >= p.length()) continue;
+      for (int j = 0; j < p.f.cols(); ++j) {
+        const int i = row - j;
+        if (i < 0 || i >= p.g.cols() || p.w(j, i) == 0.0) continue;
+        const bool fj = depends(p.df, j), gi = depends(p.dg, i);
+        if (!fj && !gi) continue;
+        if ((!fj && p.f(nx_, j) == 0.0) || (!gi && p.g(nx_, i) == 0.0)) continue;
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 void QuadraticFamily::prepare() const {
@@ -254,59 +291,288 @@ void QuadraticFamily::prepare() const {
   pv_.resize(std::max(stacked_, 1));
   lam_.resize(std::max(stacked_, 1));
   pjac_.resize(std::max(stacked_, 1), nx_);
-  m_.resize(dmax, dmax);
-  am_.resize(nx_, dmax);
+  // Kernel width and the widened ranges (gradient columns outside a factor's own range are zero,
+  // so widening changes no value).
+  int widest = 0;
+  for (const auto& p : products_) widest = std::max({widest, p.f_hi - p.f_lo, p.g_hi - p.g_lo});
+  width_ = 0;
+  for (int w : {4, 6, 8, 12, 16})
+    if (widest <= w && w <= nx_) {
+      width_ = w;
+      break;
+    }
+  for (const auto& p : products_) {
+    if (width_ > 0) {
+      p.fw = p.gw = width_;
+      p.pf_lo = std::min(p.f_lo, nx_ - width_);
+      p.pg_lo = std::min(p.g_lo, nx_ - width_);
+    } else {
+      p.pf_lo = p.f_lo;
+      p.pg_lo = p.g_lo;
+      p.fw = p.f_hi - p.f_lo;
+      p.gw = p.g_hi - p.g_lo;
+    }
+    p.lo = std::min(p.fw > 0 ? p.pf_lo : nx_, p.gw > 0 ? p.pg_lo : nx_);
+    p.hi = std::max(p.pf_lo + p.fw, p.pg_lo + p.gw);
+    if (p.hi <= p.lo) p.lo = p.hi = 0;
+  }
+  range_lo_.setZero(std::max(stacked_, 1));
+  range_hi_.setZero(std::max(stacked_, 1));
+  for (const auto& p : products_)
+    for (int k = 0; k < p.length(); ++k) {
+      range_lo_[p.offset + k] = p.lo;
+      range_hi_[p.offset + k] = p.hi;
+    }
+  // Raw views of the products and the rows in CSR form, for the kernels.
+  views_.resize(products_.size());
+  offsets_.resize(static_cast<Eigen::Index>(products_.size()));
+  for (size_t t = 0; t < products_.size(); ++t)
+    offsets_[static_cast<Eigen::Index>(t)] = products_[t].offset;
+  row_start_.resize(size() + 1);
+  int entries = 0;
+  for (const auto& row : rows_) entries += static_cast<int>(row.size());
+  entry_index_.resize(std::max(entries, 1));
+  entry_coef_.resize(std::max(entries, 1));
+  int e = 0;
+  for (int r = 0; r < size(); ++r) {
+    row_start_[r] = e;
+    for (const Entry& en : rows_[r]) {
+      entry_index_[e] = en.index;
+      entry_coef_[e++] = en.c;
+    }
+  }
+  row_start_[size()] = e;
+  am_.resize(std::max(nx_, 1), dmax);
+  hacc_.resize(nx_, nx_);
+  m_.resize(std::max(nx_, 1), dmax);  // the (A M) block of the Hessian kernel
   prepared_ = true;
 }
 
 // The evaluation loops below are written on raw pointers: the sizes are small (nx ≈ 10–20,
 // degrees ≈ 10) and known only at run time, where Eigen's per-expression overhead dominates.
 
-void QuadraticFamily::evaluate_products(const Eigen::Ref<const Vector>& x, bool jacobian) const {
-  if (!prepared_) prepare();
-  const int nx = nx_;
-  const double* xp = x.data();
-  for (const Product& p : products_) {
-    const int m = static_cast<int>(p.f.cols()) - 1, n = static_cast<int>(p.g.cols()) - 1;
-    double* fv = fv_.data();
-    double* gv = gv_.data();
-    // Factor coefficient values f_j = ∇f_j·x + f_j(0).
-    for (int j = 0; j <= m; ++j) {
-      const double* d = p.df.data() + static_cast<size_t>(j) * nx;
-      double v = p.f(nx, j);
-      for (int c = 0; c < nx; ++c) v += d[c] * xp[c];
-      fv[j] = v;
-    }
+// ---- evaluation kernels ------------------------------------------------------------------------
+//
+// Raw loops over small blocks whose width W is a compile-time constant (the columns a factor
+// depends on, widened to 4, 6, 8, 12 or 16), or run-time (W = 0). On x86-64 with GCC each kernel is
+// compiled twice (baseline SSE2 and x86-64-v3, i.e. AVX2/FMA) and the loader picks the version
+// for the CPU (function multi-versioning): a portable binary that uses the wider vectors where
+// they exist. The results differ between the two only by rounding.
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(VIGIL_NO_MULTIVERSIONING)
+#define VIGIL_KERNEL __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define VIGIL_KERNEL
+#endif
+
+namespace {
+
+using detail::ProductView;
+
+template <int W>
+inline int width_of(int runtime) {
+  if constexpr (W > 0) {
+    (void)runtime;
+    return W;
+  } else {
+    return runtime;
+  }
+}
+
+/// Coefficients of f·g into pv (length m+n+1) and, when jac is not null, their gradients into
+/// the rows of jac (stride nx) over the columns [lo, hi). fv, gv: scratch of length m+1, n+1.
+template <int W>
+VIGIL_KERNEL void product_kernel(const ProductView& p, const double* __restrict x,
+                                 double* __restrict fv, double* __restrict gv,
+                                 double* __restrict pv, double* __restrict jac) {
+  const int m = p.m, n = p.n, nx = p.nx;
+  const int fw = width_of<W>(p.fw), gw = width_of<W>(p.gw);
+  for (int j = 0; j <= m; ++j) {
+    const double* d = p.df + static_cast<size_t>(j) * nx + p.pf_lo;
+    const double* xx = x + p.pf_lo;
+    double v = 0.0;
+    for (int c = 0; c < fw; ++c) v += d[c] * xx[c];
+    fv[j] = p.f0[j] + v;
+  }
+  if (p.square) {
+    for (int i = 0; i <= n; ++i) gv[i] = fv[i];
+  } else {
     for (int i = 0; i <= n; ++i) {
-      const double* d = p.dg.data() + static_cast<size_t>(i) * nx;
-      double v = p.g(nx, i);
-      for (int c = 0; c < nx; ++c) v += d[c] * xp[c];
-      gv[i] = v;
+      const double* d = p.dg + static_cast<size_t>(i) * nx + p.pg_lo;
+      const double* xx = x + p.pg_lo;
+      double v = 0.0;
+      for (int c = 0; c < gw; ++c) v += d[c] * xx[c];
+      gv[i] = p.g0[i] + v;
     }
-    double* pv = pv_.data() + p.offset;
-    for (int k = 0; k <= m + n; ++k) pv[k] = 0.0;
-    const double* w = p.w.data();  // column-major (m+1) × (n+1)
-    for (int i = 0; i <= n; ++i)
-      for (int j = 0; j <= m; ++j) pv[i + j] += w[i * (m + 1) + j] * fv[j] * gv[i];
-    if (!jacobian) continue;
-    // ∂(f·g)_k = Σ_{i+j=k} w_{j,i} (f_j ∇g_i + g_i ∇f_j), accumulated on contiguous rows.
-    double* jac = pjac_.data() + static_cast<size_t>(p.offset) * nx;
-    for (int k = 0; k < (m + n + 1) * nx; ++k) jac[k] = 0.0;
-    for (int i = 0; i <= n; ++i) {
-      const double* dgi = p.dg.data() + static_cast<size_t>(i) * nx;
-      for (int j = 0; j <= m; ++j) {
-        const double wij = w[i * (m + 1) + j];
-        double* row = jac + static_cast<size_t>(i + j) * nx;
-        if (p.square) {
-          const double a = 2.0 * wij * fv[j];
-          for (int c = 0; c < nx; ++c) row[c] += a * dgi[c];
-        } else {
-          const double a = wij * fv[j], b = wij * gv[i];
-          const double* dfj = p.df.data() + static_cast<size_t>(j) * nx;
-          for (int c = 0; c < nx; ++c) row[c] += a * dgi[c] + b * dfj[c];
+  }
+  for (int k = 0; k <= m + n; ++k) pv[k] = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double gi = gv[i];
+    const double* wi = p.w + static_cast<size_t>(i) * (m + 1);
+    for (int j = 0; j <= m; ++j) pv[i + j] += wi[j] * fv[j] * gi;
+  }
+  if (jac == nullptr) return;
+  // ∂(f·g)_k = Σ_{i+j=k} w_{j,i} (f_j ∇g_i + g_i ∇f_j), row by row. The two partial sums are
+  // kept in local arrays (registers when W > 0) rather than accumulated in memory: a chain of
+  // loads and stores to the same row would serialise the loop.
+  constexpr int kLocal = W > 0 ? W : 1;
+  for (int k = 0; k <= m + n; ++k) {
+    double* row = jac + static_cast<size_t>(k) * nx;
+    for (int c = p.lo; c < p.hi; ++c) row[c] = 0.0;
+    const int j0 = k > n ? k - n : 0, j1 = k < m ? k : m;
+    if constexpr (W > 0) {
+      double ag[kLocal] = {}, af[kLocal] = {};
+      for (int j = j0; j <= j1; ++j) {
+        const int i = k - j;
+        const double wji = p.w[static_cast<size_t>(i) * (m + 1) + j];
+        const double* dgi = p.dg + static_cast<size_t>(i) * nx + p.pg_lo;
+        const double a = (p.square ? 2.0 : 1.0) * wji * fv[j];
+        for (int c = 0; c < W; ++c) ag[c] += a * dgi[c];
+        if (!p.square) {
+          const double b = wji * gv[i];
+          const double* dfj = p.df + static_cast<size_t>(j) * nx + p.pf_lo;
+          for (int c = 0; c < W; ++c) af[c] += b * dfj[c];
+        }
+      }
+      for (int c = 0; c < W; ++c) row[p.pg_lo + c] += ag[c];
+      if (!p.square)
+        for (int c = 0; c < W; ++c) row[p.pf_lo + c] += af[c];
+    } else {
+      double* rg = row + p.pg_lo;
+      double* rf = row + p.pf_lo;
+      for (int j = j0; j <= j1; ++j) {
+        const int i = k - j;
+        const double wji = p.w[static_cast<size_t>(i) * (m + 1) + j];
+        const double* dgi = p.dg + static_cast<size_t>(i) * nx + p.pg_lo;
+        const double a = (p.square ? 2.0 : 1.0) * wji * fv[j];
+        for (int c = 0; c < gw; ++c) rg[c] += a * dgi[c];
+        if (!p.square) {
+          const double b = wji * gv[i];
+          const double* dfj = p.df + static_cast<size_t>(j) * nx + p.pf_lo;
+          for (int c = 0; c < fw; ++c) rf[c] += b * dfj[c];
         }
       }
     }
+  }
+}
+
+/// h (row-major nx × nx) += A M Bᵀ for one product, M_ji = w_ji λ_{i+j}; t: scratch of
+/// fw·(n+1).
+template <int W>
+VIGIL_KERNEL void hessian_kernel(const ProductView& p, const double* __restrict lam,
+                                 double* __restrict t, double* __restrict h) {
+  const int m = p.m, n = p.n, nx = p.nx;
+  const int fw = width_of<W>(p.fw), gw = width_of<W>(p.gw);
+  for (int i = 0; i <= n; ++i) {
+    double* ti = t + static_cast<size_t>(i) * fw;
+    for (int c = 0; c < fw; ++c) ti[c] = 0.0;
+    const double* wi = p.w + static_cast<size_t>(i) * (m + 1);
+    for (int j = 0; j <= m; ++j) {
+      const double a = wi[j] * lam[i + j];
+      const double* dfj = p.df + static_cast<size_t>(j) * nx + p.pf_lo;
+      for (int c = 0; c < fw; ++c) ti[c] += a * dfj[c];
+    }
+  }
+  for (int c = 0; c < fw; ++c) {
+    double* hr = h + static_cast<size_t>(p.pf_lo + c) * nx + p.pg_lo;
+    for (int i = 0; i <= n; ++i) {
+      const double a = t[static_cast<size_t>(i) * fw + c];
+      const double* dgi = p.dg + static_cast<size_t>(i) * nx + p.pg_lo;
+      for (int cp = 0; cp < gw; ++cp) hr[cp] += a * dgi[cp];
+    }
+  }
+}
+
+/// Rows r = Σ_e c_e P_e (+ constant) of values and Jacobian (column-major, stride) from the
+/// stacked product coefficients pv and gradients pj (CSR entries: start, index, coef).
+VIGIL_KERNEL void assemble_kernel(int rows, int nx, const int* __restrict start,
+                                  const int* __restrict index, const double* __restrict coef,
+                                  const int* __restrict lo, const int* __restrict hi,
+                                  const double* __restrict constant, const double* __restrict pv,
+                                  const double* __restrict pj, double* __restrict acc,
+                                  double* __restrict values, double* __restrict out,
+                                  Eigen::Index stride) {
+  for (int r = 0; r < rows; ++r) {
+    double v = constant[r];
+    for (int c = 0; c < nx; ++c) acc[c] = 0.0;
+    for (int e = start[r]; e < start[r + 1]; ++e) {
+      const int k = index[e];
+      const double ce = coef[e];
+      v += ce * pv[k];
+      const double* src = pj + static_cast<size_t>(k) * nx;
+      for (int c = lo[k]; c < hi[k]; ++c) acc[c] += ce * src[c];
+    }
+    values[r] = v;
+    for (int c = 0; c < nx; ++c) out[r + c * stride] = acc[c];
+  }
+}
+
+template <int W>
+void run_products(const std::vector<ProductView>& views, const int* offsets, const double* x,
+                  double* fv, double* gv, double* pv, double* pj, bool jacobian) {
+  for (size_t t = 0; t < views.size(); ++t) {
+    const ProductView& p = views[t];
+    product_kernel<W>(p, x, fv, gv, pv + offsets[t],
+                      jacobian ? pj + static_cast<size_t>(offsets[t]) * p.nx : nullptr);
+  }
+}
+
+template <int W>
+void run_hessian(const std::vector<ProductView>& views, const int* offsets, const double* lam,
+                 double* t, double* h) {
+  for (size_t k = 0; k < views.size(); ++k) {
+    const ProductView& p = views[k];
+    if (p.fw <= 0 || p.gw <= 0) continue;
+    const double* l = lam + offsets[k];
+    bool any = false;
+    for (int i = 0; i <= p.m + p.n && !any; ++i) any = l[i] != 0.0;
+    if (any) hessian_kernel<W>(p, l, t, h);
+  }
+}
+
+}  // namespace
+
+void QuadraticFamily::refresh_views() const {
+  if (!prepared_) prepare();
+  for (size_t t = 0; t < products_.size(); ++t) {
+    const Product& p = products_[t];
+    views_[t] = {static_cast<int>(p.f.cols()) - 1,
+                 static_cast<int>(p.g.cols()) - 1,
+                 nx_,
+                 p.pf_lo,
+                 p.pg_lo,
+                 p.fw,
+                 p.gw,
+                 p.lo,
+                 p.hi,
+                 p.square,
+                 p.df.data(),
+                 p.dg.data(),
+                 p.f0.data(),
+                 p.g0.data(),
+                 p.w.data()};
+  }
+}
+
+void QuadraticFamily::evaluate_products(const Eigen::Ref<const Vector>& x, bool jacobian) const {
+  refresh_views();
+  const auto* views = &views_;
+  const int* off = offsets_.data();
+  double *fv = fv_.data(), *gv = gv_.data(), *pv = pv_.data(), *pj = pjac_.data();
+  switch (width_) {
+    case 4:
+      return run_products<4>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
+    case 6:
+      return run_products<6>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
+    case 8:
+      return run_products<8>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
+    case 12:
+      return run_products<12>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
+    case 16:
+      return run_products<16>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
+    default:
+      return run_products<0>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
   }
 }
 
@@ -315,7 +581,8 @@ void QuadraticFamily::values(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vecto
   const double* pv = pv_.data();
   for (int r = 0; r < size(); ++r) {
     double v = constant_[r];
-    for (const Entry& e : rows_[r]) v += e.c * pv[e.index];
+    for (int e = row_start_[r]; e < row_start_[r + 1]; ++e)
+      v += entry_coef_[e] * pv[entry_index_[e]];
     values[r] = v;
   }
 }
@@ -323,50 +590,47 @@ void QuadraticFamily::values(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vecto
 void QuadraticFamily::values_jacobian(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> values,
                                       Eigen::Ref<Matrix> jacobian) const {
   evaluate_products(x, true);
-  const int nx = nx_;
-  const double* pv = pv_.data();
-  const double* pj = pjac_.data();
-  double* out = jacobian.data();
-  const Eigen::Index stride =
-      jacobian.outerStride();  // column-major: element (r, c) at r + c·stride
-  double* acc = fv_.data();    // nx ≤ fv_.size() is not guaranteed: use am_ as row scratch
-  acc = am_.data();
-  for (int r = 0; r < size(); ++r) {
-    double v = constant_[r];
-    for (int c = 0; c < nx; ++c) acc[c] = 0.0;
-    for (const Entry& e : rows_[r]) {
-      v += e.c * pv[e.index];
-      const double* src = pj + static_cast<size_t>(e.index) * nx;
-      for (int c = 0; c < nx; ++c) acc[c] += e.c * src[c];
-    }
-    values[r] = v;
-    for (int c = 0; c < nx; ++c) out[r + c * stride] = acc[c];
-  }
+  assemble_kernel(size(), nx_, row_start_.data(), entry_index_.data(), entry_coef_.data(),
+                  range_lo_.data(), range_hi_.data(), constant_.data(), pv_.data(), pjac_.data(),
+                  am_.data(), values.data(), jacobian.data(), jacobian.outerStride());
 }
 
 void QuadraticFamily::add_weighted_hessian(const Eigen::Ref<const Vector>& w,
                                            Eigen::Ref<Matrix> hessian) const {
-  if (!prepared_) prepare();
+  refresh_views();
+  const int nx = nx_;
   lam_.setZero();
   for (int r = 0; r < size(); ++r)
     if (w[r] != 0.0)
-      for (const Entry& e : rows_[r]) lam_[e.index] += w[r] * e.c;
-  for (const Product& p : products_) {
-    const int m = static_cast<int>(p.f.cols()) - 1, n = static_cast<int>(p.g.cols()) - 1;
-    auto M = m_.topLeftCorner(m + 1, n + 1);
-    bool any = false;
-    for (int j = 0; j <= m; ++j)
-      for (int i = 0; i <= n; ++i) {
-        M(j, i) = p.w(j, i) * lam_[p.offset + i + j];
-        any = any || M(j, i) != 0.0;
-      }
-    if (!any) continue;
-    // Σ_k λ_k ∇²(f·g)_k = A M Bᵀ + B Mᵀ Aᵀ, A = ∇f (nx × m+1), B = ∇g (nx × n+1).
-    auto am = am_.leftCols(n + 1);
-    am.noalias() = p.f.topRows(nx_) * M;
-    hessian.noalias() += am * p.g.topRows(nx_).transpose();
-    hessian.noalias() += p.g.topRows(nx_) * am.transpose();
+      for (int e = row_start_[r]; e < row_start_[r + 1]; ++e)
+        lam_[entry_index_[e]] += w[r] * entry_coef_[e];
+  // Σ_k λ_k ∇²(f·g)_k = Σ_products A M Bᵀ + B Mᵀ Aᵀ: the halves A M Bᵀ go into hacc_
+  // (row-major), symmetrised once at the end.
+  hacc_.setZero();
+  const auto* views = &views_;
+  const int* off = offsets_.data();
+  double *t = m_.data(), *h = hacc_.data();
+  switch (width_) {
+    case 4:
+      run_hessian<4>(*views, off, lam_.data(), t, h);
+      break;
+    case 6:
+      run_hessian<6>(*views, off, lam_.data(), t, h);
+      break;
+    case 8:
+      run_hessian<8>(*views, off, lam_.data(), t, h);
+      break;
+    case 12:
+      run_hessian<12>(*views, off, lam_.data(), t, h);
+      break;
+    case 16:
+      run_hessian<16>(*views, off, lam_.data(), t, h);
+      break;
+    default:
+      run_hessian<0>(*views, off, lam_.data(), t, h);
   }
+  for (int c = 0; c < nx; ++c)
+    for (int r = 0; r < nx; ++r) hessian(r, c) += h[r * nx + c] + h[c * nx + r];
 }
 
 Matrix gram_matrix(int n, double duration) {

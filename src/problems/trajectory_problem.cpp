@@ -80,6 +80,9 @@ std::optional<std::string> FormulationOptions::validate() const {
     return "FormulationOptions.pieces = " + std::to_string(pieces) + " must lie in [1, 64]";
   if (!(backoff >= 0.0 && backoff < 0.1))
     return "FormulationOptions.backoff = " + num(backoff) + " must lie in [0, 0.1)";
+  if (!(screening_margin >= 0.0))
+    return "FormulationOptions.screening_margin = " + num(screening_margin) +
+           " m must be >= 0 (infinity: no screening)";
   return std::nullopt;
 }
 
@@ -121,6 +124,7 @@ class ProblemBuilder {
       : opt_(options), start_(start), limits_(limits) {
     if (auto why = options.validate()) throw std::invalid_argument(*why);
     p_.degree_ = options.degree;
+    p_.screening_margin_ = options.screening_margin;
     p_.t0_ = start.time;
     p_.tf_ = tf;
   }
@@ -151,9 +155,14 @@ class ProblemBuilder {
     fix(0, c0);
     fix(1, c1);
     fix(2, c2);
+    // Variable order [x coordinates, end-line parameter μ (flight), y coordinates]: a factor
+    // built from one coordinate then depends on one contiguous range of x, which the evaluation
+    // of QuadraticFamily exploits (about half the work).
+    const int mu_index = flight_ ? nfree_points_ : -1;
+    const int y_first = nfree_points_ + (flight_ ? 1 : 0);
     for (int j = 0; j < nfree_points_; ++j) {
-      ax(2 * j, 3 + j) = 1.0;
-      ay(2 * j + 1, 3 + j) = 1.0;
+      ax(j, 3 + j) = 1.0;
+      ay(y_first + j, 3 + j) = 1.0;
     }
     if (flight_) {
       const Eigen::Vector2d e = end_state->first, v = end_state->second;
@@ -167,13 +176,12 @@ class ProblemBuilder {
       const Eigen::Vector2d base = cn1 + kappa * perp(u_);
       ax(nx, n - 2) = base.x();
       ay(nx, n - 2) = base.y();
-      ax(nx - 1, n - 2) = -u_.x();
-      ay(nx - 1, n - 2) = -u_.y();
+      ax(mu_index, n - 2) = -u_.x();
+      ay(mu_index, n - 2) = -u_.y();
       end_base_ = base;
     }
     p_.px_ = AffinePolynomial(std::move(ax), p_.t0_, p_.tf_);
     p_.py_ = AffinePolynomial(std::move(ay), p_.t0_, p_.tf_);
-    p_.constraints_ = QuadraticFamily(nx);
     p_.quadratic_cost_ = Matrix::Zero(nx + 1, nx + 1);
   }
 
@@ -230,7 +238,7 @@ class ProblemBuilder {
       QuadraticFamily d = QuadraticFamily::sum_of_products({{dx, dx}, {dy, dy}});
       d.add_constant(-r2 * (1.0 + opt_.backoff));
       d *= 1.0 / r2;
-      add(kind, d, other);
+      add(kind, d, other, radius);
     }
   }
 
@@ -287,15 +295,22 @@ class ProblemBuilder {
     p_.squared_.push_back({s, weight * gram_matrix(deg, p_.tf_ - p_.t0_)});
   }
 
+  /// A further start point for retries, fitted like the initial guess.
+  void add_alternative(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points) {
+    p_.alternatives_.push_back(p_.decision_fitting(times, points));
+  }
+
   TrajectoryProblem finish_fitting(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points) {
     p_.finalise();
     p_.initial_ = p_.decision_fitting(times, points);
+    p_.screen();
     return std::move(p_);
   }
 
   TrajectoryProblem finish(const Curve2d& guess) {
     p_.finalise();
     p_.initial_ = p_.decision_from(guess);
+    p_.screen();
     return std::move(p_);
   }
 
@@ -322,25 +337,49 @@ class ProblemBuilder {
     return {dx, dy, x.derivative(), y.derivative()};
   }
 
-  void add(ConstraintKind kind, const QuadraticFamily& f, int other = -1) {
+  void add(ConstraintKind kind, const QuadraticFamily& f, int other = -1, double radius = 0.0) {
     // Keep only the coefficients that depend on x; report fixed ones that are already violated.
     std::vector<int> keep;
+    Vector v0;  // values at x = 0: a constant coefficient's value
     for (int k = 0; k < f.size(); ++k) {
       if (f.is_constant(k)) {
-        const double v = f.dense_block(k)(p_.nx_, p_.nx_);
-        if (v < 0.0) p_.start_violations_.push_back({kind, other, v});
+        if (v0.size() == 0) {
+          v0.resize(f.size());
+          f.values(Vector::Zero(p_.nx_), v0);
+        }
+        if (v0[k] < 0.0) p_.start_violations_.push_back({kind, other, v0[k]});
       } else {
         keep.push_back(k);
       }
     }
     if (keep.empty()) return;
     const QuadraticFamily kept = f.select(keep);
-    if (!p_.blocks_.empty() && p_.blocks_.back().kind == kind && p_.blocks_.back().other == other) {
-      p_.blocks_.back().count += kept.size();
-    } else {
-      p_.blocks_.push_back({kind, p_.constraints_.size(), kept.size(), other});
+    // One group for the dynamics (and camera) constraints, one per clearance: the no-fly zone
+    // and each other UAV, which screening may leave out.
+    const bool clearance = kind == ConstraintKind::kNoFly || kind == ConstraintKind::kSeparation;
+    TrajectoryProblem::Group* g = nullptr;
+    for (auto& h : p_.groups_)
+      if (h.screenable == clearance && (!clearance || (h.kind == kind && h.other == other))) g = &h;
+    if (g == nullptr) {
+      p_.groups_.push_back({});
+      g = &p_.groups_.back();
+      g->screenable = clearance;
+      g->kind = kind;
+      g->other = other;
+      g->family = QuadraticFamily(p_.nx_);
+      if (clearance) {
+        // Scaled coefficients are (‖d‖² − r²)/r²: every one ≥ ((r + margin)² − r²)/r² puts the
+        // start guess at least `margin` beyond the radius (convex hull, Property A.1).
+        const double r = radius, rm = radius + opt_.screening_margin;
+        g->threshold = (rm * rm - r * r) / (r * r);
+      }
     }
-    p_.constraints_.append(kept);
+    if (!g->blocks.empty() && g->blocks.back().kind == kind && g->blocks.back().other == other) {
+      g->blocks.back().count += kept.size();
+    } else {
+      g->blocks.push_back({kind, g->family.size(), kept.size(), other});
+    }
+    g->family.append(kept);
   }
 
   FormulationOptions opt_;
@@ -385,11 +424,19 @@ TrajectoryProblem make_flight_problem(const FlightSpec& spec, const FormulationO
     const int samples = 4 * (options.degree + 1);
     Eigen::VectorXd times(samples);
     Eigen::Matrix2Xd points(2, samples);
-    for (int i = 0; i < samples; ++i) {
-      const double f = static_cast<double>(i) / (samples - 1);
-      times[i] = spec.start.time + f * T;
-      points.col(i) = path->at(f * path->length()).head<2>();
+    // Time warp w(f) = f + a f (1 − f) (monotone for |a| < 1): a = 0 is constant speed.
+    auto sample = [&](double a) {
+      for (int i = 0; i < samples; ++i) {
+        const double f = static_cast<double>(i) / (samples - 1);
+        times[i] = spec.start.time + f * T;
+        points.col(i) = path->at((f + a * f * (1.0 - f)) * path->length()).head<2>();
+      }
+    };
+    for (double a : {-0.5, 0.5}) {
+      sample(a);
+      b.add_alternative(times, points);
     }
+    sample(0.0);
     return b.finish_fitting(times, points);
   }
   Curve2d::ControlPoints h(2, 4);
@@ -462,7 +509,8 @@ TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
 
 void TrajectoryProblem::finalise() {
   int kmax = 1;
-  constraints_.prepare();
+  for (const auto& g : groups_) g.family.prepare();
+  rebuild();
   for (const auto& s : squared_) {
     s.residual.prepare();
     kmax = std::max(kmax, s.residual.size());
@@ -473,6 +521,87 @@ void TrajectoryProblem::finalise() {
   gr_.resize(kmax);
   jr_.resize(kmax, nx_);
   gj_.resize(kmax, nx_);
+}
+
+void TrajectoryProblem::rebuild() {
+  constraints_ = QuadraticFamily(nx_);
+  blocks_.clear();
+  for (const auto& g : groups_) {
+    if (!g.enabled) continue;
+    for (const auto& b : g.blocks)
+      blocks_.push_back({b.kind, constraints_.size() + b.first, b.count, b.other});
+    constraints_.append(g.family);
+  }
+  constraints_.prepare();
+}
+
+void TrajectoryProblem::screen() {
+  if (!std::isfinite(screening_margin_)) return;
+  bool changed = false;
+  Vector v;
+  for (auto& g : groups_) {
+    if (!g.screenable) continue;
+    v.resize(g.family.size());
+    g.family.values(initial_, v);
+    const bool far = v.minCoeff() >= g.threshold;
+    changed = changed || far == g.enabled;
+    g.enabled = !far;
+  }
+  if (changed) rebuild();
+}
+
+int TrajectoryProblem::screened_out() const {
+  int k = 0;
+  for (const auto& g : groups_) k += !g.enabled;
+  return k;
+}
+
+int TrajectoryProblem::enable_violated(const Eigen::Ref<const Vector>& x) {
+  int k = 0;
+  Vector v;
+  for (auto& g : groups_) {
+    if (g.enabled) continue;
+    v.resize(g.family.size());
+    g.family.values(x, v);
+    if (!(v.minCoeff() >= 0.0)) {
+      g.enabled = true;
+      ++k;
+    }
+  }
+  if (k > 0) rebuild();
+  return k;
+}
+
+void TrajectoryProblem::enable_all() {
+  bool changed = false;
+  for (auto& g : groups_) {
+    changed = changed || !g.enabled;
+    g.enabled = true;
+  }
+  if (changed) rebuild();
+}
+
+void solve(solver::Solver& solver, TrajectoryProblem& problem, const Eigen::Ref<const Vector>& x0,
+           const solver::Multipliers* warm, solver::Result& result) {
+  solver.solve(problem, x0, warm, result);
+  int iterations = result.iterations, fe = result.function_evaluations,
+      ge = result.gradient_evaluations, he = result.hessian_evaluations;
+  double time = result.wall_time;
+  // Each round enables at least one group, so this ends after at most screened_out() rounds.
+  while (result.x.allFinite() && problem.enable_violated(result.x) > 0) {
+    const Vector x = result.x;
+    solver.solve(problem, x, nullptr, result);
+    iterations += result.iterations;
+    fe += result.function_evaluations;
+    ge += result.gradient_evaluations;
+    he += result.hessian_evaluations;
+    time += result.wall_time;
+  }
+  result.iterations = iterations;
+  result.function_evaluations = fe;
+  result.gradient_evaluations = ge;
+  result.hessian_evaluations = he;
+  result.wall_time = time;
 }
 
 double TrajectoryProblem::objective(const solver::ConstVectorRef& x) {

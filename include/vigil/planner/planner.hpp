@@ -44,8 +44,10 @@ struct PlannerOptions {
   /// A second back end tried from the same start whenever the first one's result does not
   /// certify (before the entry angle is changed); nullopt for none. Default: SLSQP, when built.
   std::optional<Backend> backup_backend = Backend::kNloptSlsqp;
-  /// Solves per plan, retries included, before the fallbacks (≥ 1). Default 5.
-  int max_attempts = 5;
+  /// Start points per plan, retries included, before the fallbacks (≥ 1; each may run the main
+  /// and the backup back end). Flights: the requested entry angle from the Dubins start guess and
+  /// its two time-warped variants, then rotated entry angles. Default 7.
+  int max_attempts = 7;
   /// Rotation of the entry angle between flight retries, rad (> 0). Default π/8.
   double retry_angle_step = 0.39269908169872414;
   /// Tolerance of the certificate's certified searches. Default 1e-9.

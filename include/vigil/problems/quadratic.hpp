@@ -24,6 +24,21 @@ namespace vigil::problems {
 using Matrix = Eigen::MatrixXd;
 using Vector = Eigen::VectorXd;
 
+namespace detail {
+/// One product of a QuadraticFamily as raw arrays, for the evaluation kernels.
+struct ProductView {
+  int m, n, nx;              // factor degrees, number of variables
+  int pf_lo, pg_lo, fw, gw;  // widened column ranges of the factors
+  int lo, hi;                // their hull
+  bool square;
+  const double* df;  // (m+1) × nx row-major: ∇f_j
+  const double* dg;  // (n+1) × nx row-major: ∇g_i
+  const double* f0;  // f_j(0)
+  const double* g0;
+  const double* w;  // column-major (m+1) × (n+1) Eq. 27 weights
+};
+}  // namespace detail
+
 /// Degree-d polynomial with coefficients affine in x: coefficient k = α_kᵀ [x; 1].
 class AffinePolynomial {
  public:
@@ -117,6 +132,14 @@ class QuadraticFamily {
     Matrix w;             // Eq. 27 weights C(d_f,j) C(d_g,i) / C(d_f+d_g, i+j), (d_f+1) × (d_g+1)
     bool square = false;  // f == g: half the work
     int offset = 0;       // of its coefficients in the stacked product vector
+    // Columns of x that each factor depends on: [f_lo, f_hi) and [g_lo, g_hi) (empty for a
+    // constant factor); [lo, hi) their union's hull. Trajectory factors built from one
+    // coordinate depend on about half of x, so the loops run over these ranges only.
+    int f_lo = 0, f_hi = 0, g_lo = 0, g_hi = 0;
+    // Set by prepare() (derived, hence mutable): the ranges widened to the family's kernel width
+    // (see width_), starting at pf_lo and pg_lo, and [lo, hi) covering both.
+    mutable int pf_lo = 0, pg_lo = 0, fw = 0, gw = 0, lo = 0, hi = 0;
+    Vector f0, g0;  // constant parts f_j(0), g_i(0)
     int length() const { return static_cast<int>(f.cols() + g.cols() - 1); }
   };
   struct Entry {
@@ -128,6 +151,7 @@ class QuadraticFamily {
   /// Adds o's products (shared where equal) and returns the map old stacked index → new.
   std::vector<int> merge_products(const QuadraticFamily& o);
   void evaluate_products(const Eigen::Ref<const Vector>& x, bool jacobian) const;
+  void refresh_views() const;
 
   int nx_ = 0;
   int stacked_ = 0;  // total product coefficients
@@ -137,8 +161,17 @@ class QuadraticFamily {
   // scratch (mutable: evaluation is logically const)
   mutable Vector fv_, gv_, pv_, lam_;
   mutable RowMatrix pjac_;  // stacked product gradients, one contiguous row each
-  mutable Matrix m_, am_;
+  mutable Eigen::VectorXi range_lo_, range_hi_;  // per stacked coefficient: its product's [lo, hi)
+  // For the kernels: raw views of the products (pointers refreshed before every use, so that
+  // copies stay valid), their offsets, and rows_ in CSR form (set by prepare()).
+  mutable std::vector<detail::ProductView> views_;
+  mutable Eigen::VectorXi offsets_, row_start_, entry_index_;
+  mutable Vector entry_coef_;
+  mutable Matrix m_, am_, hacc_;
   mutable bool prepared_ = false;
+  /// Kernel width: every factor's column range fits in this many columns (4, 8 or 16, so that
+  /// the inner loops have a compile-time length), or 0 for run-time ranges.
+  mutable int width_ = 0;
 };
 
 /// Gram matrix of the degree-n Bernstein basis on an interval of length `duration`:

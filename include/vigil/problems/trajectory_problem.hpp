@@ -53,6 +53,12 @@ struct FormulationOptions {
   /// Safety back-off: every bound is tightened by this fraction (≥ 0, < 0.1) of its scale so that
   /// a solution accurate to the solver's constraint tolerance still certifies. Default 1e-6.
   double backoff = 1e-6;
+  /// Clearance screening, m (≥ 0; infinity disables it): a no-fly zone or another UAV whose
+  /// coefficient bound puts the start guess more than this far beyond its radius is left out of
+  /// the solve. solve() re-enables any such group the solution violates and solves again, so the
+  /// result satisfies every constraint either way; screening only saves the work of constraints
+  /// that stay inactive. Default 15 m.
+  double screening_margin = 15.0;
 
   std::optional<std::string> validate() const;
 };
@@ -147,6 +153,10 @@ class TrajectoryProblem final : public solver::Problem {
   /// fixed start and end poses flown at constant speed; for a monitoring piece, the start state
   /// continued with constant acceleration.
   const Vector& initial_guess() const { return initial_; }
+  /// Further start points for retries (possibly empty). A flight offers the same Dubins path
+  /// flown with a time warp (slow then fast, fast then slow), so that the UAV passes a crossing
+  /// UAV's path at another time.
+  const std::vector<Vector>& alternative_guesses() const { return alternatives_; }
 
   int degree() const { return degree_; }
   double t0() const { return t0_; }
@@ -156,10 +166,31 @@ class TrajectoryProblem final : public solver::Problem {
   const QuadraticFamily& constraint_family() const { return constraints_; }
   const std::vector<StartViolation>& start_violations() const { return start_violations_; }
 
+  /// Clearance groups (no-fly zone, other UAVs) currently left out by screening.
+  int screened_out() const;
+  /// Enables every screened-out group that x violates (some coefficient < 0); returns how many.
+  /// The constraint vector then grows (blocks() describes the new layout).
+  int enable_violated(const Eigen::Ref<const Vector>& x);
+  /// Enables every group.
+  void enable_all();
+
  private:
   friend class ProblemBuilder;
   TrajectoryProblem() = default;
   void finalise();
+  void rebuild();  // constraints_ and blocks_ from the enabled groups
+  void screen();   // disables the clearance groups far from the initial guess
+
+  /// Constraints that are enabled or screened out together.
+  struct Group {
+    bool screenable = false;  // a clearance: the no-fly zone or one other UAV
+    ConstraintKind kind = ConstraintKind::kSpeedMin;
+    int other = -1;
+    double threshold = 0.0;  // screened out when every coefficient at the guess is ≥ this
+    bool enabled = true;
+    QuadraticFamily family;
+    std::vector<ConstraintBlock> blocks;  // offsets within family
+  };
 
   struct SquaredTerm {
     QuadraticFamily residual;  // r(x), K functions
@@ -170,17 +201,26 @@ class TrajectoryProblem final : public solver::Problem {
   double t0_ = 0.0, tf_ = 1.0;
   int nx_ = 0;
   AffinePolynomial px_, py_;
-  QuadraticFamily constraints_;
+  double screening_margin_ = 15.0;
+  std::vector<Group> groups_;
+  QuadraticFamily constraints_;  // the enabled groups, concatenated
   std::vector<ConstraintBlock> blocks_;
   std::vector<StartViolation> start_violations_;
   Matrix quadratic_cost_;  // x̃ᵀ Q x̃, symmetric (nx+1) × (nx+1)
   std::vector<SquaredTerm> squared_;
   Vector initial_;
+  std::vector<Vector> alternatives_;
 
   // workspace
   Vector xt_, qx_, r_, gr_;
   Matrix jr_, gj_;
 };
+
+/// Solves `problem` from x0 (optionally warm-started), then, while the result violates a
+/// clearance group that screening left out, enables it and solves again from the result.
+/// Iterations, evaluations and wall time in `result` are summed over the rounds.
+void solve(solver::Solver& solver, TrajectoryProblem& problem, const Eigen::Ref<const Vector>& x0,
+           const solver::Multipliers* warm, solver::Result& result);
 
 /// Builds Problem 3.1. Throws std::invalid_argument with the spec's validate() message, or when
 /// the target prediction does not cover [t0, tf].

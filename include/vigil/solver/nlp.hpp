@@ -136,13 +136,15 @@ struct Options {
   int verbosity = 0;
 
   // ---- DenseInteriorPoint only --------------------------------------------------------------
-  /// Barrier parameter update rule.
+  /// Barrier parameter update rule. Default kAdaptive: on vigil's trajectory problems it needs
+  /// fewer iterations than kMonotone (flight median 24 vs 21 but p90 57 vs 62 and a 25 % lower
+  /// mean time; monitoring median 9 vs 13, measured with bench/bench_planner.cpp's cases).
   enum class Barrier {
     kMonotone,  ///< Fiacco–McCormick (Ipopt's default; Wächter & Biegler 2006, Eq. 7).
     kAdaptive,  ///< LOQO's rule μ = σ(ξ)·sᵀz/m (Vanderbei & Shanno 1999, Eq. 7.1), monotone
                 ///< fall-back once progress stalls.
   };
-  Barrier barrier = Barrier::kMonotone;
+  Barrier barrier = Barrier::kAdaptive;
   /// Initial barrier parameter for a cold start (> 0). Default 0.1 (Ipopt's mu_init).
   double mu_init = 0.1;
   /// Initial barrier parameter when warm-started with multipliers (> 0). Default 1e-4.
