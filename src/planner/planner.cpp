@@ -225,17 +225,22 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
                                                       others, options.certificate_tolerance);
   TrajectoryProblem safe = problems::make_monitoring_problem(ss, options.formulation);
   if (safe.start_violations().empty()) {
-    Candidate c = run(safe, safe.initial_guess(), safe_cspec, options.max_attempts, true, 0.0, out);
-    if (out.solves.back().certified) {
-      out.status = PlanStatus::kFallbackSafe;
-      out.trajectory = std::move(c.trajectory);
-      out.certificate = std::move(c.certificate);
-      out.cost = c.cost;
-      out.message +=
-          "no certified " + what + "; flying a certified safe piece (no hand-off, no camera)";
-      return;
+    // The start guess, then its alternatives (slower, faster).
+    for (size_t g = 0; g <= safe.alternative_guesses().size(); ++g) {
+      const Eigen::VectorXd& x0 = g == 0 ? safe.initial_guess() : safe.alternative_guesses()[g - 1];
+      Candidate c =
+          run(safe, x0, safe_cspec, options.max_attempts + static_cast<int>(g), true, 0.0, out);
+      if (out.solves.back().certified) {
+        out.status = PlanStatus::kFallbackSafe;
+        out.trajectory = std::move(c.trajectory);
+        out.certificate = std::move(c.certificate);
+        out.cost = c.cost;
+        out.message +=
+            "no certified " + what + "; flying a certified safe piece (no hand-off, no camera)";
+        return;
+      }
+      if (!best || badness(c.certificate) < badness(best->certificate)) best = std::move(c);
     }
-    if (!best || badness(c.certificate) < badness(best->certificate)) best = std::move(c);
   }
   out.status = PlanStatus::kNoSafePlan;
   if (best) {
@@ -337,14 +342,20 @@ PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
   };
   TrajectoryProblem problem = problems::make_monitoring_problem(spec, options_.formulation);
   if (problem.start_violations().empty()) {
+    // Attempts: the warm start (if any), the start guess, its alternatives (slower, faster),
+    // then the start guess with a raised speed regulariser.
+    const int first = warm_start && warm_start->degree() == problem.degree() ? 1 : 0;
+    const int guesses = 1 + static_cast<int>(problem.alternative_guesses().size());
     for (int attempt = 0; attempt < options_.max_attempts; ++attempt) {
-      Eigen::VectorXd x0 = problem.initial_guess();
-      if (attempt == 0 && warm_start && warm_start->degree() == problem.degree()) {
+      Eigen::VectorXd x0;
+      const int g = attempt - first;
+      if (g < 0) {
         x0 = problem.decision_from(*warm_start);
-      } else if (attempt >= (warm_start ? 2 : 1)) {
-        // Later attempts: the initial guess with a raised speed regulariser.
+      } else if (g < guesses) {
+        x0 = g == 0 ? problem.initial_guess() : problem.alternative_guesses()[g - 1];
+      } else {
         MonitoringSpec s = spec;
-        s.weight_speed = spec.weight_speed * std::pow(10.0, attempt);
+        s.weight_speed = spec.weight_speed * std::pow(10.0, g - guesses + 1);
         problem = problems::make_monitoring_problem(s, options_.formulation);
         x0 = problem.initial_guess();
       }

@@ -185,13 +185,52 @@ class ProblemBuilder {
     p_.quadratic_cost_ = Matrix::Zero(nx + 1, nx + 1);
   }
 
+  using Families = std::vector<std::pair<ConstraintKind, QuadraticFamily>>;
+
+  /// Adds the families build(a, b) of one piece. A coefficient fixed by the boundary conditions
+  /// (independent of x) that is negative makes the problem infeasible; near the fixed ends it is
+  /// often only the convex hull's conservatism, so the piece is halved (up to kMaxRefine times)
+  /// until the fixed coefficients are non-negative. What remains negative is reported by add() as
+  /// a start violation (e.g. a start state that really violates a constraint).
+  template <class Build>
+  void add_refined(const Build& build, double a, double b, int other, double radius,
+                   int depth = 0) {
+    constexpr int kMaxRefine = 5;
+    Families fams = build(a, b);
+    if (depth < kMaxRefine) {
+      bool negative = false;
+      for (const auto& kf : fams) negative = negative || fixed_negative(kf.second);
+      if (negative) {
+        const double mid = 0.5 * (a + b);
+        add_refined(build, a, mid, other, radius, depth + 1);
+        add_refined(build, mid, b, other, radius, depth + 1);
+        return;
+      }
+    }
+    for (const auto& [kind, f] : fams) add(kind, f, other, radius);
+  }
+
+  bool fixed_negative(const QuadraticFamily& f) const {
+    Vector v0;
+    for (int k = 0; k < f.size(); ++k) {
+      if (!f.is_constant(k)) continue;
+      if (v0.size() == 0) {
+        v0.resize(f.size());
+        f.values(Vector::Zero(p_.nx_), v0);
+      }
+      if (v0[k] < 0.0) return true;
+    }
+    return false;
+  }
+
   /// Speed and turn-rate coefficients on each piece.
   void add_dynamics() {
     const double vmin2 = limits_.speed_min * limits_.speed_min;
     const double vmax2 = limits_.speed_max * limits_.speed_max;
     const double wmax = limits_.turn_rate_max;
     const double b = opt_.backoff;
-    for (const auto& [a, bnd] : pieces(p_.t0_, p_.tf_)) {
+    auto build = [&](double a, double bnd) {
+      Families out;
       const AffinePolynomial x = p_.px_.restrict(a, bnd), y = p_.py_.restrict(a, bnd);
       const AffinePolynomial vx = x.derivative(), vy = y.derivative();
       const int m = vx.degree();
@@ -200,12 +239,12 @@ class ProblemBuilder {
       QuadraticFamily lo = s;
       lo.add_constant(-vmin2 * (1.0 + b));
       lo *= 1.0 / vmax2;
-      add(ConstraintKind::kSpeedMin, lo);
+      out.emplace_back(ConstraintKind::kSpeedMin, lo);
       QuadraticFamily hi = s;
       hi *= -1.0;
       hi.add_constant(vmax2 * (1.0 - b));
       hi *= 1.0 / vmax2;
-      add(ConstraintKind::kSpeedMax, hi);
+      out.emplace_back(ConstraintKind::kSpeedMax, hi);
       QuadraticFamily cr = QuadraticFamily::product(vx, ay);
       QuadraticFamily cr2 = QuadraticFamily::product(vy, ax);
       cr2 *= -1.0;
@@ -218,9 +257,11 @@ class ProblemBuilder {
         c *= -sign;
         t += c;
         t *= scale;
-        add(ConstraintKind::kTurnRate, t);
+        out.emplace_back(ConstraintKind::kTurnRate, t);
       }
-    }
+      return out;
+    };
+    for (const auto& [a, bnd] : pieces(p_.t0_, p_.tf_)) add_refined(build, a, bnd, -1, 0.0);
   }
 
   /// ‖p − q‖² ≥ r² on the overlap of [t0, tf] with q's interval.
@@ -228,7 +269,7 @@ class ProblemBuilder {
     const double lo = std::max(p_.t0_, q.t0()), hi = std::min(p_.tf_, q.tf());
     if (!(lo < hi) || radius <= 0.0) return;
     const double r2 = radius * radius;
-    for (const auto& [a, b] : pieces(lo, hi)) {
+    auto build = [&](double a, double b) {
       const AffinePolynomial x = p_.px_.restrict(a, b), y = p_.py_.restrict(a, b);
       const Curve2d qr = q.restrict(a, b);
       const AffinePolynomial dx =
@@ -238,14 +279,16 @@ class ProblemBuilder {
       QuadraticFamily d = QuadraticFamily::sum_of_products({{dx, dx}, {dy, dy}});
       d.add_constant(-r2 * (1.0 + opt_.backoff));
       d *= 1.0 / r2;
-      add(kind, d, other, radius);
-    }
+      return Families{{kind, d}};
+    };
+    for (const auto& [a, b] : pieces(lo, hi)) add_refined(build, a, b, other, radius);
   }
 
   /// tan β (d·ṗ) ∓ d × ṗ ≥ 0, d = E − p.
   void add_camera(const Curve2d& target, double half_angle, double scale) {
     const double tb = std::tan(half_angle) * (1.0 - opt_.backoff);
-    for (const auto& [a, b] : pieces(p_.t0_, p_.tf_)) {
+    auto build = [&](double a, double b) {
+      Families out;
       const auto [dx, dy, vx, vy] = relative(target, a, b);
       const QuadraticFamily dot = QuadraticFamily::sum_of_products({{dx, vx}, {dy, vy}});
       QuadraticFamily cr = QuadraticFamily::product(dx, vy);
@@ -259,9 +302,11 @@ class ProblemBuilder {
         c *= -sign;
         t += c;
         t *= 1.0 / scale;
-        add(ConstraintKind::kCamera, t);
+        out.emplace_back(ConstraintKind::kCamera, t);
       }
-    }
+      return out;
+    };
+    for (const auto& [a, b] : pieces(p_.t0_, p_.tf_)) add_refined(build, a, b, -1, 0.0);
   }
 
   /// Acceleration energy weight · ∫‖p̈‖² dt as a quadratic form.
@@ -475,33 +520,44 @@ TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
   const double dt = T / steps;
   Eigen::VectorXd times(samples);
   Eigen::Matrix2Xd points(2, samples);
-  Eigen::Vector2d pos = spec.start.position;
-  double psi = spec.start.heading(), speed = spec.start.speed(), omega = spec.start.turn_rate();
-  const double omega_cap = 0.5 * spec.limits.turn_rate_max;
-  int next = 0;
-  for (int k = 0; k <= steps && next < samples; ++k) {
-    const double t = spec.start.time + k * dt;
-    while (next < samples && spec.start.time + T * next / (samples - 1) <= t + 1e-12) {
-      times[next] = spec.start.time + T * next / (samples - 1);
+  auto simulate = [&](double speed_goal) {
+    Eigen::Vector2d pos = spec.start.position;
+    double psi = spec.start.heading(), speed = spec.start.speed(), omega = spec.start.turn_rate();
+    const double omega_cap = 0.5 * spec.limits.turn_rate_max;
+    int next = 0;
+    for (int k = 0; k <= steps && next < samples; ++k) {
+      const double t = spec.start.time + k * dt;
+      while (next < samples && spec.start.time + T * next / (samples - 1) <= t + 1e-12) {
+        times[next] = spec.start.time + T * next / (samples - 1);
+        points.col(next) = pos;
+        ++next;
+      }
+      if (spec.keep_in_view) {
+        const Eigen::Vector2d d = spec.target(std::min(t, spec.tf)) - pos;
+        omega = std::clamp(
+            2.0 * std::remainder(std::atan2(d.y(), d.x()) - psi, 2.0 * 3.141592653589793),
+            -omega_cap, omega_cap);
+      } else {
+        omega *= std::exp(-dt);
+      }
+      speed += (speed_goal - speed) * (1.0 - std::exp(-dt / 2.0));
+      psi += omega * dt;
+      pos += speed * dt * Eigen::Vector2d(std::cos(psi), std::sin(psi));
+    }
+    for (; next < samples; ++next) {
+      times[next] = spec.tf;
       points.col(next) = pos;
-      ++next;
     }
-    if (spec.keep_in_view) {
-      const Eigen::Vector2d d = spec.target(std::min(t, spec.tf)) - pos;
-      omega =
-          std::clamp(2.0 * std::remainder(std::atan2(d.y(), d.x()) - psi, 2.0 * 3.141592653589793),
-                     -omega_cap, omega_cap);
-    } else {
-      omega *= std::exp(-dt);
-    }
-    speed += (spec.monitoring_speed - speed) * (1.0 - std::exp(-dt / 2.0));
-    psi += omega * dt;
-    pos += speed * dt * Eigen::Vector2d(std::cos(psi), std::sin(psi));
+  };
+  // Alternatives for retries: the same steering with the speed relaxing to 30 % less or more
+  // (within the limits), which shifts when the UAV passes a crossing UAV's path.
+  const double lo = spec.limits.speed_min + 0.1 * (spec.limits.speed_max - spec.limits.speed_min);
+  const double hi = spec.limits.speed_max - 0.1 * (spec.limits.speed_max - spec.limits.speed_min);
+  for (double f : {0.7, 1.3}) {
+    simulate(std::clamp(f * spec.monitoring_speed, lo, hi));
+    b.add_alternative(times, points);
   }
-  for (; next < samples; ++next) {
-    times[next] = spec.tf;
-    points.col(next) = pos;
-  }
+  simulate(spec.monitoring_speed);
   return b.finish_fitting(times, points);
 }
 

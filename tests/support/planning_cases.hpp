@@ -43,11 +43,13 @@ inline bernstein::Curve2d random_target(std::mt19937_64& rng, double t0, double 
 }
 
 /// Other UAVs' broadcast pieces that cross the straight line from `a` to `b` around mid-time.
-/// They keep at least 5 m from `a` at t0 and from `b` at tf (broadcast plans are themselves
-/// separated, so no other UAV sits on a start or hand-off point).
+/// They keep at least 5 m from `a` at t0 and from `b` at tf, and from the UAV's start state
+/// continued straight over its first 5 s (`start_velocity`): broadcast plans are themselves
+/// separated from the plan being flown, so a conflict is never already unavoidable at t0.
 inline std::vector<problems::Broadcast> crossing_traffic(std::mt19937_64& rng, int count, double t0,
                                                          double tf, const Eigen::Vector2d& a,
-                                                         const Eigen::Vector2d& b) {
+                                                         const Eigen::Vector2d& b,
+                                                         const Eigen::Vector2d& start_velocity) {
   std::vector<problems::Broadcast> out;
   for (int i = 0, tries = 0; i < count && tries < 100 * count; ++tries) {
     const double tc = uniform(rng, t0 + 0.2 * (tf - t0), t0 + 0.8 * (tf - t0));
@@ -62,7 +64,13 @@ inline std::vector<problems::Broadcast> crossing_traffic(std::mt19937_64& rng, i
     c.col(0) = meet + v * (s0 - tc);
     c.col(1) = meet + v * (s1 - tc);
     const bernstein::Curve2d q(c, s0, s1);
-    if ((q(t0) - a).norm() < 5.0 || (q(tf) - b).norm() < 5.0) continue;
+    if ((q(tf) - b).norm() < 5.0) continue;
+    bool early_conflict = false;
+    for (int k = 0; k <= 20; ++k) {
+      const double t = t0 + 0.25 * k;
+      early_conflict = early_conflict || (q(t) - (a + start_velocity * (t - t0))).norm() < 5.0;
+    }
+    if (early_conflict) continue;
     out.push_back({100 + i, q.elevate(3)});
     ++i;
   }
@@ -121,8 +129,22 @@ inline problems::FlightSpec random_flight(std::mt19937_64& rng,
     f.tf = tf;
   }
   f.target = target_for(f.tf);
+  // A UAV never starts inside the no-fly zone, nor on a course that enters it within 5 s (its
+  // previous plan was certified): such starts are moved away from the target.
+  for (int tries = 0; tries < 50; ++tries) {
+    bool close = false;
+    for (int k = 0; k <= 20; ++k) {
+      const double t = t0 + 0.25 * k;
+      close = close || (f.start.position + f.start.velocity * (t - t0) - f.target(t)).norm() <
+                           f.no_fly_radius + 5.0;
+    }
+    if (!close) break;
+    const Eigen::Vector2d d = f.start.position - f.target(t0);
+    f.start.position += 5.0 * (d.norm() > 0 ? d.normalized() : Eigen::Vector2d::UnitX());
+  }
   const Eigen::Vector2d end = f.target(f.tf) - f.outer_radius * u;
-  f.others = crossing_traffic(rng, static_cast<int>(rng() % 6), t0, f.tf, f.start.position, end);
+  f.others = crossing_traffic(rng, static_cast<int>(rng() % 6), t0, f.tf, f.start.position, end,
+                              f.start.velocity);
   return f;
 }
 
@@ -140,7 +162,8 @@ inline problems::MonitoringSpec random_monitoring(std::mt19937_64& rng) {
   m.start = problems::UavState::from_heading(t0, m.target(t0) - m.outer_radius * u, alpha,
                                              m.monitoring_speed, std::clamp(los_rate, -0.3, 0.3));
   const Eigen::Vector2d end = m.start.position + 10.0 * m.monitoring_speed * u;
-  m.others = crossing_traffic(rng, static_cast<int>(rng() % 6), t0, m.tf, m.start.position, end);
+  m.others = crossing_traffic(rng, static_cast<int>(rng() % 6), t0, m.tf, m.start.position, end,
+                              m.start.velocity);
   return m;
 }
 
