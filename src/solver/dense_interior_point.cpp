@@ -28,6 +28,7 @@ constexpr double kArmijo = 1e-4;      // sufficient decrease of the merit functi
 constexpr double kPenaltyRho = 0.1;   // N&W Eq. 18.36
 constexpr double kPenaltyMax = 1e12;  // beyond this the constraints are deemed incompatible
 constexpr int kMaxBacktracks = 40;
+constexpr double kPcInfeasibleFraction = 1e-2;  // predictor–corrector μ ≥ this × max violation
 // Filter line search, W&B Sect. 3 (their values).
 constexpr double kGammaTheta = 1e-5;
 constexpr double kGammaPhi = 1e-8;
@@ -60,13 +61,13 @@ struct DenseInteriorPoint::Workspace {
   Vector bound_value;
 
   Vector x, x_trial, dx, dx2, grad, r_d, r1, u, tmp_n;
-  Vector c, c_trial;                                                // m
-  Matrix jac, jac_scaled;                                           // m × n
-  Vector h, h_trial, h2, y, dy, dy2, wh, rhs_p;                     // p
-  Matrix eq_jac, v_np;                                              // p × n, n × p
-  Matrix schur;                                                     // p × p
-  Vector g, s, z, ds, ds2, dz, r_p, rp2, sigma, s_trial, wc, viol;  // mt (wc: m)
-  Matrix hess, kkt;                                                 // n × n
+  Vector c, c_trial;                                                      // m
+  Matrix jac, jac_scaled;                                                 // m × n
+  Vector h, h_trial, h2, y, dy, dy2, wh, rhs_p;                           // p
+  Matrix eq_jac, v_np;                                                    // p × n, n × p
+  Matrix schur;                                                           // p × p
+  Vector g, s, z, ds, ds2, dz, r_p, rp2, sigma, s_trial, wc, viol, corr;  // mt (wc: m)
+  Matrix hess, kkt;                                                       // n × n
   Eigen::LLT<Matrix> llt;
   Eigen::LLT<Matrix> llt_schur;
   struct FilterEntry {
@@ -91,7 +92,7 @@ struct DenseInteriorPoint::Workspace {
     eq_jac.setZero(p, n);
     v_np.setZero(n, p);
     schur.setZero(p, p);
-    for (Vector* v : {&g, &s, &z, &ds, &ds2, &dz, &r_p, &rp2, &sigma, &s_trial, &viol})
+    for (Vector* v : {&g, &s, &z, &ds, &ds2, &dz, &r_p, &rp2, &sigma, &s_trial, &viol, &corr})
       v->setZero(mt);
     hess.setZero(n, n);
     kkt.setZero(n, n);
@@ -383,7 +384,7 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
       if (opt.barrier == Options::Barrier::kMonotone) {
         while (mu > mu_min && kkt_error(mu) <= kKappaEpsilon * mu)
           mu = std::max(mu_min, std::min(kKappaMu * mu, std::pow(mu, kThetaMu)));
-      } else {
+      } else if (opt.barrier == Options::Barrier::kAdaptive) {
         // LOQO (Vanderbei & Shanno 1999): centrality ξ = min s_i z_i / mean, σ = 0.1 min(.05
         // (1−ξ)/ξ, 2)³, never below the tolerance-driven floor.
         const double avg = w.s.dot(w.z) / mt;
@@ -391,8 +392,8 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
         const double sig = 0.1 * std::pow(std::min(0.05 * (1.0 - xi) / xi, 2.0), 3.0);
         mu = std::max(mu_min, sig * avg);
       }
+      // kPredictorCorrector: set below, once the Newton matrix is factorised.
     }
-    if (mu != mu_before) w.filter.clear();
 
     // Hessian of the Lagrangian f − zᵀc − yᵀh.
     if (m > 0) w.wc = -w.z.head(m);
@@ -462,7 +463,8 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     auto primal_step = [&](const Vector& rp, const Vector& hres, Vector& dx, Vector& ds,
                            Vector& dy) {
       w.r1 = -w.r_d;
-      ds = (mu / w.s.array() - w.z.array() - w.sigma.array() * rp.array()).matrix();
+      ds = ((mu - w.corr.array()) / w.s.array() - w.z.array() - w.sigma.array() * rp.array())
+               .matrix();
       add_jt(ds, 1.0, w.r1);
       w.u = w.r1;
       w.llt.solveInPlace(w.u);
@@ -480,8 +482,47 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
       for (int k = 0; k < nb; ++k) ds[m + k] = w.bound_sign[k] * dx[w.bound_index[k]];
       ds += rp;
     };
+    auto dual_step = [&]() {
+      w.dz = ((mu - w.corr.array()) / w.s.array() - w.z.array() - w.sigma.array() * w.ds.array())
+                 .matrix();
+    };
+    w.corr.setZero();
+    if (opt.barrier == Options::Barrier::kPredictorCorrector && mt > 0) {
+      // Mehrotra (1992): the affine-scaling step (μ = 0) predicts how far complementarity can
+      // fall; μ = σ·sᵀz/m with σ = (μ_aff / μ_avg)³, and the corrector adds the second-order term
+      // Δs_aff ∘ Δz_aff to the complementarity equations. K does not depend on μ, so this costs
+      // one more back-substitution.
+      const double avg = w.s.dot(w.z) / mt;
+      mu = 0.0;
+      primal_step(w.r_p, w.h, w.dx, w.ds, w.dy);
+      dual_step();
+      double ap = 1.0, ad = 1.0;
+      for (int i = 0; i < mt; ++i) {
+        if (w.ds[i] < 0.0) ap = std::min(ap, -w.s[i] / w.ds[i]);
+        if (w.dz[i] < 0.0) ad = std::min(ad, -w.z[i] / w.dz[i]);
+      }
+      double mu_aff = 0.0;
+      for (int i = 0; i < mt; ++i) mu_aff += (w.s[i] + ap * w.ds[i]) * (w.z[i] + ad * w.dz[i]);
+      mu_aff /= mt;
+      const double sig = std::min(1.0, std::pow(std::max(0.0, mu_aff) / avg, 3.0));
+      // Safeguard: while the iterate is infeasible, μ stays above a fraction of the violation
+      // (a small μ far from feasibility pins the slacks of violated constraints to zero).
+      mu = std::max({mu_min, sig * avg, kPcInfeasibleFraction * result.max_violation});
+      if (std::isfinite(mu_aff)) w.corr = w.ds.cwiseProduct(w.dz);
+    }
+    if (mu != mu_before) w.filter.clear();
     primal_step(w.r_p, w.h, w.dx, w.ds, w.dy);
-    w.dz = (mu / w.s.array() - w.z.array() - w.sigma.array() * w.ds.array()).matrix();
+    dual_step();
+    if (opt.barrier == Options::Barrier::kPredictorCorrector && mt > 0) {
+      // The corrector can destroy the descent property of the step for φ_μ; then drop it.
+      double gd = w.grad.dot(w.dx);
+      for (int i = 0; i < mt; ++i) gd -= mu * w.ds[i] / w.s[i];
+      if (!(gd < 0.0) && w.corr.lpNorm<Eigen::Infinity>() > 0.0) {
+        w.corr.setZero();
+        primal_step(w.r_p, w.h, w.dx, w.ds, w.dy);
+        dual_step();
+      }
+    }
     if (!w.dx.allFinite() || !w.ds.allFinite() || !w.dz.allFinite()) {
       result.message.assign("non-finite Newton step");
       status = Status::kNumericalFailure;

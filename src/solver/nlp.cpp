@@ -59,8 +59,10 @@ std::optional<std::string> Options::validate() const {
     return out_of_range("mu_warm", mu_warm, "finite and > 0");
   if (!(slack_push > 0.0 && slack_push < 0.5))
     return out_of_range("slack_push", slack_push, "in (0, 0.5)");
-  if (barrier != Barrier::kMonotone && barrier != Barrier::kAdaptive)
-    return out_of_range("barrier", static_cast<double>(barrier), "kMonotone or kAdaptive");
+  if (barrier != Barrier::kMonotone && barrier != Barrier::kAdaptive &&
+      barrier != Barrier::kPredictorCorrector)
+    return out_of_range("barrier", static_cast<double>(barrier),
+                        "kMonotone, kAdaptive or kPredictorCorrector");
   return std::nullopt;
 }
 

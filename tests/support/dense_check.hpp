@@ -16,9 +16,9 @@
 namespace vigil::testing {
 
 struct DenseCheck {
-  double min_speed = std::numeric_limits<double>::infinity();   // m/s
-  double max_speed = 0.0;                                       // m/s
-  double max_turn_rate = 0.0;                                   // rad/s
+  double min_speed = std::numeric_limits<double>::infinity();            // m/s
+  double max_speed = 0.0;                                                // m/s
+  double max_turn_rate = 0.0;                                            // rad/s
   double min_target_distance = std::numeric_limits<double>::infinity();  // m
   double min_separation = std::numeric_limits<double>::infinity();       // m, over all others
   double max_view_angle = 0.0;  // rad, angle between ṗ and the line of sight
@@ -47,8 +47,7 @@ struct DenseCheck {
 
 /// Samples p at `samples` equally spaced instants of its interval.
 inline DenseCheck dense_check(const bernstein::Curve2d& p, const bernstein::Curve2d& target,
-                              const std::vector<problems::Broadcast>& others,
-                              int samples = 2001) {
+                              const std::vector<problems::Broadcast>& others, int samples = 2001) {
   DenseCheck d;
   for (int s = 0; s < samples; ++s) {
     const double t = p.t0() + (p.tf() - p.t0()) * s / (samples - 1);

@@ -46,8 +46,8 @@ void check(const PlanResult& r, const vp::Curve2d& target, const std::vector<vp:
   expect_starts_at(r.trajectory, start, what);
   const vt::DenseCheck d = vt::dense_check(r.trajectory, target, others);
   // The safe fallback need not keep the target in view.
-  const auto v = d.violation(limits, no_fly_radius,
-                             r.status == PlanStatus::kSuccess ? camera : std::nullopt);
+  const auto v =
+      d.violation(limits, no_fly_radius, r.status == PlanStatus::kSuccess ? camera : std::nullopt);
   EXPECT_FALSE(v.has_value()) << what << " (" << vigil::planner::to_string(r.status)
                               << "): certified, but dense sampling finds " << *v;
   tally.success += r.status == PlanStatus::kSuccess;

@@ -136,15 +136,17 @@ struct Options {
   int verbosity = 0;
 
   // ---- DenseInteriorPoint only --------------------------------------------------------------
-  /// Barrier parameter update rule. Default kAdaptive: on vigil's trajectory problems it needs
-  /// fewer iterations than kMonotone (flight median 24 vs 21 but p90 57 vs 62 and a 25 % lower
-  /// mean time; monitoring median 9 vs 13, measured with bench/bench_planner.cpp's cases).
+  /// Barrier parameter update rule. Default kPredictorCorrector: on vigil's trajectory problems
+  /// (300 cases of bench/bench_planner.cpp, single cold solves) the median/p90 iterations were
+  /// flight 17/47, monitoring 4/10, against kAdaptive 23/51 and 9/16 and kMonotone 21/62 and
+  /// 13/25, with the same number of converged solves.
   enum class Barrier {
-    kMonotone,  ///< Fiacco–McCormick (Ipopt's default; Wächter & Biegler 2006, Eq. 7).
-    kAdaptive,  ///< LOQO's rule μ = σ(ξ)·sᵀz/m (Vanderbei & Shanno 1999, Eq. 7.1), monotone
-                ///< fall-back once progress stalls.
+    kMonotone,            ///< Fiacco–McCormick (Ipopt's default; Wächter & Biegler 2006, Eq. 7).
+    kAdaptive,            ///< LOQO's rule μ = σ(ξ)·sᵀz/m (Vanderbei & Shanno 1999, Eq. 7.1).
+    kPredictorCorrector,  ///< Mehrotra's predictor–corrector: σ = (μ_aff/μ)³ from an
+                          ///< affine-scaling step, plus the second-order corrector.
   };
-  Barrier barrier = Barrier::kAdaptive;
+  Barrier barrier = Barrier::kPredictorCorrector;
   /// Initial barrier parameter for a cold start (> 0). Default 0.1 (Ipopt's mu_init).
   double mu_init = 0.1;
   /// Initial barrier parameter when warm-started with multipliers (> 0). Default 1e-4.
