@@ -93,7 +93,8 @@ QuadraticFamily QuadraticFamily::product(const AffinePolynomial& f, const Affine
   if (f.nx() != g.nx() || f.t0() != g.t0() || f.tf() != g.tf())
     throw std::invalid_argument("QuadraticFamily::product: factors differ in nx or interval");
   const int m = f.degree(), n = g.degree();
-  Product p;
+  auto fac = std::make_shared<Factors>();
+  Factors& p = *fac;
   p.f = f.alpha();
   p.g = g.alpha();
   p.df = f.alpha().topRows(f.nx()).transpose();
@@ -118,11 +119,15 @@ QuadraticFamily QuadraticFamily::product(const AffinePolynomial& f, const Affine
     for (int i = 0; i <= n; ++i)
       p.w(j, i) = bz::binomial(m, j) * bz::binomial(n, i) / bz::binomial(m + n, i + j);
   QuadraticFamily out(f.nx());
-  const int len = p.length();
-  out.products_.push_back(std::move(p));
+  Product prod;
+  prod.d = std::move(fac);
+  const int len = prod.length();
+  out.products_.push_back(std::move(prod));
   out.stacked_ = len;
-  out.rows_.resize(len);
-  for (int k = 0; k < len; ++k) out.rows_[k].push_back({k, 1.0});
+  out.start_.resize(len + 1);
+  out.entries_.resize(len);
+  for (int k = 0; k <= len; ++k) out.start_[k] = k;
+  for (int k = 0; k < len; ++k) out.entries_[k] = {k, 1.0};
   out.constant_ = Vector::Zero(len);
   return out;
 }
@@ -143,7 +148,9 @@ int QuadraticFamily::find_product(const Product& p) const {
       return a.rows() == b.rows() && a.cols() == b.cols() &&
              std::equal(a.data(), a.data() + a.size(), b.data());
     };
-    if ((same(q.f, p.f) && same(q.g, p.g)) || (same(q.f, p.g) && same(q.g, p.f)))
+    if (q.d == p.d) return static_cast<int>(i);  // shared factors: the same product
+    if ((same(q.d->f, p.d->f) && same(q.d->g, p.d->g)) ||
+        (same(q.d->f, p.d->g) && same(q.d->g, p.d->f)))
       return static_cast<int>(i);
   }
   return -1;
@@ -154,18 +161,14 @@ std::vector<int> QuadraticFamily::merge_products(const QuadraticFamily& o) {
   std::vector<int> map(static_cast<size_t>(o.stacked_), -1);
   for (const Product& p : o.products_) {
     int at = find_product(p);
-    bool swapped = false;
     if (at < 0) {
       Product q = p;
       q.offset = stacked_;
       stacked_ += q.length();
       products_.push_back(std::move(q));
       at = static_cast<int>(products_.size()) - 1;
-    } else {
-      swapped = !(products_[at].f == p.f);
     }
     // Coefficient k of f·g equals coefficient k of g·f: the stacked layout is the same.
-    (void)swapped;
     for (int k = 0; k < p.length(); ++k) map[p.offset + k] = products_[at].offset + k;
   }
   prepared_ = false;
@@ -174,30 +177,41 @@ std::vector<int> QuadraticFamily::merge_products(const QuadraticFamily& o) {
 
 QuadraticFamily& QuadraticFamily::add_constant(double c) {
   constant_.array() += c;
+  prepared_ = false;
   return *this;
 }
 
 QuadraticFamily& QuadraticFamily::operator+=(const QuadraticFamily& o) {
   if (o.size() != size()) throw std::invalid_argument("QuadraticFamily::operator+=: sizes differ");
   const std::vector<int> map = merge_products(o);
-  for (int r = 0; r < size(); ++r)
-    for (const Entry& e : o.rows_[r]) {
-      const int idx = map[e.index];
+  std::vector<int> start(static_cast<size_t>(size()) + 1);
+  std::vector<Entry> entries;
+  entries.reserve(entries_.size() + o.entries_.size());
+  for (int r = 0; r < size(); ++r) {
+    start[r] = static_cast<int>(entries.size());
+    const size_t first = entries.size();
+    for (int e = start_[r]; e < start_[r + 1]; ++e) entries.push_back(entries_[e]);
+    for (int e = o.start_[r]; e < o.start_[r + 1]; ++e) {
+      const int idx = map[o.entries_[e].index];
       bool merged = false;
-      for (Entry& mine : rows_[r])
-        if (mine.index == idx) {
-          mine.c += e.c;
+      for (size_t k = first; k < entries.size(); ++k)
+        if (entries[k].index == idx) {
+          entries[k].c += o.entries_[e].c;
           merged = true;
         }
-      if (!merged) rows_[r].push_back({idx, e.c});
+      if (!merged) entries.push_back({idx, o.entries_[e].c});
     }
+  }
+  start[size()] = static_cast<int>(entries.size());
+  start_ = std::move(start);
+  entries_ = std::move(entries);
   constant_ += o.constant_;
   return *this;
 }
 
 QuadraticFamily& QuadraticFamily::operator*=(double k) {
-  for (auto& row : rows_)
-    for (auto& e : row) e.c *= k;
+  prepared_ = false;  // the CSR copy of the coefficients is rebuilt
+  for (auto& e : entries_) e.c *= k;
   constant_ *= k;
   return *this;
 }
@@ -207,12 +221,14 @@ QuadraticFamily QuadraticFamily::select(const std::vector<int>& rows) const {
   out.products_ = products_;
   out.stacked_ = stacked_;
   out.constant_.resize(static_cast<Eigen::Index>(rows.size()));
+  out.start_.assign(1, 0);
   for (size_t i = 0; i < rows.size(); ++i) {
     if (rows[i] < 0 || rows[i] >= size() || (i > 0 && rows[i] <= rows[i - 1]))
       throw std::invalid_argument(
           "QuadraticFamily::select: rows must be increasing indices below " +
           std::to_string(size()));
-    out.rows_.push_back(rows_[rows[i]]);
+    for (int e = start_[rows[i]]; e < start_[rows[i] + 1]; ++e) out.entries_.push_back(entries_[e]);
+    out.start_.push_back(static_cast<int>(out.entries_.size()));
     out.constant_[static_cast<Eigen::Index>(i)] = constant_[rows[i]];
   }
   return out;
@@ -222,11 +238,10 @@ void QuadraticFamily::append(const QuadraticFamily& o) {
   if (o.size() == 0) return;
   if (size() == 0 && products_.empty()) nx_ = o.nx_;
   const std::vector<int> map = merge_products(o);
-  for (const auto& row : o.rows_) {
-    std::vector<Entry> r;
-    for (const Entry& e : row) r.push_back({map[e.index], e.c});
-    rows_.push_back(std::move(r));
-  }
+  if (start_.empty()) start_.push_back(0);
+  const int base = static_cast<int>(entries_.size());
+  for (const Entry& e : o.entries_) entries_.push_back({map[e.index], e.c});
+  for (int r = 1; r <= o.size(); ++r) start_.push_back(base + o.start_[r]);
   Vector c(constant_.size() + o.constant_.size());
   c << constant_, o.constant_;
   constant_ = std::move(c);
@@ -237,16 +252,17 @@ Matrix QuadraticFamily::dense_block(int k) const {
     throw std::invalid_argument("QuadraticFamily::dense_block: index " + std::to_string(k) +
                                 " out of range");
   Matrix q = Matrix::Zero(nx_ + 1, nx_ + 1);
-  for (const Entry& e : rows_[k]) {
+  for (int ei = start_[k]; ei < start_[k + 1]; ++ei) {
+    const Entry& e = entries_[ei];
     for (const Product& p : products_) {
       const int row = e.index - p.offset;
       if (row < 0 || row >= p.length()) continue;
-      for (int j = 0; j < p.f.cols(); ++j) {
+      for (int j = 0; j < p.d->f.cols(); ++j) {
         const int i = row - j;
-        if (i < 0 || i >= p.g.cols()) continue;
-        const double w = 0.5 * e.c * p.w(j, i);
-        q.noalias() += w * (p.f.col(j) * p.g.col(i).transpose());
-        q.noalias() += w * (p.g.col(i) * p.f.col(j).transpose());
+        if (i < 0 || i >= p.d->g.cols()) continue;
+        const double w = 0.5 * e.c * p.d->w(j, i);
+        q.noalias() += w * (p.d->f.col(j) * p.d->g.col(i).transpose());
+        q.noalias() += w * (p.d->g.col(i) * p.d->f.col(j).transpose());
       }
     }
   }
@@ -262,17 +278,18 @@ bool QuadraticFamily::is_constant(int k) const {
   // coefficients independent of x, or one that is identically zero. Cancellation between terms
   // is not detected (such a function is reported as depending on x, which is harmless).
   auto depends = [](const RowMatrix& grad, int j) { return !grad.row(j).isZero(0.0); };
-  for (const Entry& e : rows_[k]) {
+  for (int ei = start_[k]; ei < start_[k + 1]; ++ei) {
+    const Entry& e = entries_[ei];
     if (e.c == 0.0) continue;
     for (const Product& p : products_) {
       const int row = e.index - p.offset;
       if (row < 0 || row >= p.length()) continue;
-      for (int j = 0; j < p.f.cols(); ++j) {
+      for (int j = 0; j < p.d->f.cols(); ++j) {
         const int i = row - j;
-        if (i < 0 || i >= p.g.cols() || p.w(j, i) == 0.0) continue;
-        const bool fj = depends(p.df, j), gi = depends(p.dg, i);
+        if (i < 0 || i >= p.d->g.cols() || p.d->w(j, i) == 0.0) continue;
+        const bool fj = depends(p.d->df, j), gi = depends(p.d->dg, i);
         if (!fj && !gi) continue;
-        if ((!fj && p.f(nx_, j) == 0.0) || (!gi && p.g(nx_, i) == 0.0)) continue;
+        if ((!fj && p.d->f(nx_, j) == 0.0) || (!gi && p.d->g(nx_, i) == 0.0)) continue;
         return false;
       }
     }
@@ -284,7 +301,7 @@ void QuadraticFamily::prepare() const {
   int kmax = 1, dmax = 1;
   for (const auto& p : products_) {
     kmax = std::max(kmax, p.length());
-    dmax = std::max(dmax, static_cast<int>(std::max(p.f.cols(), p.g.cols())));
+    dmax = std::max(dmax, static_cast<int>(std::max(p.d->f.cols(), p.d->g.cols())));
   }
   fv_.resize(dmax);
   gv_.resize(dmax);
@@ -294,7 +311,8 @@ void QuadraticFamily::prepare() const {
   // Kernel width and the widened ranges (gradient columns outside a factor's own range are zero,
   // so widening changes no value).
   int widest = 0;
-  for (const auto& p : products_) widest = std::max({widest, p.f_hi - p.f_lo, p.g_hi - p.g_lo});
+  for (const auto& p : products_)
+    widest = std::max({widest, p.d->f_hi - p.d->f_lo, p.d->g_hi - p.d->g_lo});
   width_ = 0;
   for (int w : {4, 6, 8, 12, 16})
     if (widest <= w && w <= nx_) {
@@ -304,13 +322,13 @@ void QuadraticFamily::prepare() const {
   for (const auto& p : products_) {
     if (width_ > 0) {
       p.fw = p.gw = width_;
-      p.pf_lo = std::min(p.f_lo, nx_ - width_);
-      p.pg_lo = std::min(p.g_lo, nx_ - width_);
+      p.pf_lo = std::min(p.d->f_lo, nx_ - width_);
+      p.pg_lo = std::min(p.d->g_lo, nx_ - width_);
     } else {
-      p.pf_lo = p.f_lo;
-      p.pg_lo = p.g_lo;
-      p.fw = p.f_hi - p.f_lo;
-      p.gw = p.g_hi - p.g_lo;
+      p.pf_lo = p.d->f_lo;
+      p.pg_lo = p.d->g_lo;
+      p.fw = p.d->f_hi - p.d->f_lo;
+      p.gw = p.d->g_hi - p.d->g_lo;
     }
     p.lo = std::min(p.fw > 0 ? p.pf_lo : nx_, p.gw > 0 ? p.pg_lo : nx_);
     p.hi = std::max(p.pf_lo + p.fw, p.pg_lo + p.gw);
@@ -324,24 +342,35 @@ void QuadraticFamily::prepare() const {
       range_hi_[p.offset + k] = p.hi;
     }
   // Raw views of the products and the rows in CSR form, for the kernels.
+  // The views point into the shared, immutable Factors, so they stay valid in copies.
   views_.resize(products_.size());
   offsets_.resize(static_cast<Eigen::Index>(products_.size()));
-  for (size_t t = 0; t < products_.size(); ++t)
-    offsets_[static_cast<Eigen::Index>(t)] = products_[t].offset;
-  row_start_.resize(size() + 1);
-  int entries = 0;
-  for (const auto& row : rows_) entries += static_cast<int>(row.size());
+  for (size_t t = 0; t < products_.size(); ++t) {
+    const Product& p = products_[t];
+    offsets_[static_cast<Eigen::Index>(t)] = p.offset;
+    views_[t] = {static_cast<int>(p.d->f.cols()) - 1,
+                 static_cast<int>(p.d->g.cols()) - 1,
+                 nx_,
+                 p.pf_lo,
+                 p.pg_lo,
+                 p.fw,
+                 p.gw,
+                 p.lo,
+                 p.hi,
+                 p.d->square,
+                 p.d->df.data(),
+                 p.d->dg.data(),
+                 p.d->f0.data(),
+                 p.d->g0.data(),
+                 p.d->w.data()};
+  }
+  const int entries = static_cast<int>(entries_.size());
   entry_index_.resize(std::max(entries, 1));
   entry_coef_.resize(std::max(entries, 1));
-  int e = 0;
-  for (int r = 0; r < size(); ++r) {
-    row_start_[r] = e;
-    for (const Entry& en : rows_[r]) {
-      entry_index_[e] = en.index;
-      entry_coef_[e++] = en.c;
-    }
+  for (int e = 0; e < entries; ++e) {
+    entry_index_[e] = entries_[e].index;
+    entry_coef_[e] = entries_[e].c;
   }
-  row_start_[size()] = e;
   am_.resize(std::max(nx_, 1), dmax);
   hacc_.resize(nx_, nx_);
   m_.resize(std::max(nx_, 1), dmax);  // the (A M) block of the Hessian kernel
@@ -533,30 +562,8 @@ void run_hessian(const std::vector<ProductView>& views, const int* offsets, cons
 
 }  // namespace
 
-void QuadraticFamily::refresh_views() const {
-  if (!prepared_) prepare();
-  for (size_t t = 0; t < products_.size(); ++t) {
-    const Product& p = products_[t];
-    views_[t] = {static_cast<int>(p.f.cols()) - 1,
-                 static_cast<int>(p.g.cols()) - 1,
-                 nx_,
-                 p.pf_lo,
-                 p.pg_lo,
-                 p.fw,
-                 p.gw,
-                 p.lo,
-                 p.hi,
-                 p.square,
-                 p.df.data(),
-                 p.dg.data(),
-                 p.f0.data(),
-                 p.g0.data(),
-                 p.w.data()};
-  }
-}
-
 void QuadraticFamily::evaluate_products(const Eigen::Ref<const Vector>& x, bool jacobian) const {
-  refresh_views();
+  if (!prepared_) prepare();
   const auto* views = &views_;
   const int* off = offsets_.data();
   double *fv = fv_.data(), *gv = gv_.data(), *pv = pv_.data(), *pj = pjac_.data();
@@ -581,8 +588,7 @@ void QuadraticFamily::values(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vecto
   const double* pv = pv_.data();
   for (int r = 0; r < size(); ++r) {
     double v = constant_[r];
-    for (int e = row_start_[r]; e < row_start_[r + 1]; ++e)
-      v += entry_coef_[e] * pv[entry_index_[e]];
+    for (int e = start_[r]; e < start_[r + 1]; ++e) v += entry_coef_[e] * pv[entry_index_[e]];
     values[r] = v;
   }
 }
@@ -590,19 +596,19 @@ void QuadraticFamily::values(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vecto
 void QuadraticFamily::values_jacobian(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> values,
                                       Eigen::Ref<Matrix> jacobian) const {
   evaluate_products(x, true);
-  assemble_kernel(size(), nx_, row_start_.data(), entry_index_.data(), entry_coef_.data(),
+  assemble_kernel(size(), nx_, start_.data(), entry_index_.data(), entry_coef_.data(),
                   range_lo_.data(), range_hi_.data(), constant_.data(), pv_.data(), pjac_.data(),
                   am_.data(), values.data(), jacobian.data(), jacobian.outerStride());
 }
 
 void QuadraticFamily::add_weighted_hessian(const Eigen::Ref<const Vector>& w,
                                            Eigen::Ref<Matrix> hessian) const {
-  refresh_views();
+  if (!prepared_) prepare();
   const int nx = nx_;
   lam_.setZero();
   for (int r = 0; r < size(); ++r)
     if (w[r] != 0.0)
-      for (int e = row_start_[r]; e < row_start_[r + 1]; ++e)
+      for (int e = start_[r]; e < start_[r + 1]; ++e)
         lam_[entry_index_[e]] += w[r] * entry_coef_[e];
   // Σ_k λ_k ∇²(f·g)_k = Σ_products A M Bᵀ + B Mᵀ Aᵀ: the halves A M Bᵀ go into hacc_
   // (row-major), symmetrised once at the end.

@@ -1,10 +1,12 @@
 #include "vigil/problems/trajectory_problem.hpp"
 
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
+#include "vigil/bernstein/binomial.hpp"
 #include "vigil/problems/dubins.hpp"
 
 namespace vigil::problems {
@@ -764,11 +766,10 @@ Vector TrajectoryProblem::decision_fitting(const Eigen::VectorXd& times,
   Vector rhs(2 * ns);
   Eigen::RowVectorXd basis(degree_ + 1);
   for (int s = 0; s < ns; ++s) {
-    for (int k = 0; k <= degree_; ++k) {
-      Eigen::RowVectorXd e = Eigen::RowVectorXd::Zero(degree_ + 1);
-      e[k] = 1.0;
-      basis[k] = bz::Curve1d(e, t0_, tf_)(times[s])(0);
-    }
+    // Bernstein basis b_k(τ) = C(n,k) τ^k (1 − τ)^(n−k), τ = (t − t0)/(tf − t0).
+    const double tau = std::clamp((times[s] - t0_) / (tf_ - t0_), 0.0, 1.0);
+    for (int k = 0; k <= degree_; ++k)
+      basis[k] = bz::binomial(degree_, k) * std::pow(tau, k) * std::pow(1.0 - tau, degree_ - k);
     a.row(2 * s) = basis * px_.alpha().topRows(nx_).transpose();
     a.row(2 * s + 1) = basis * py_.alpha().topRows(nx_).transpose();
     rhs[2 * s] = points(0, s) - basis.dot(px_.alpha().row(nx_));

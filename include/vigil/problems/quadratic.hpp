@@ -17,6 +17,7 @@
 /// evaluation is allocation-free.
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 namespace vigil::problems {
@@ -87,7 +88,7 @@ class QuadraticFamily {
  public:
   QuadraticFamily() = default;
   /// An empty family (no functions) of nx variables.
-  explicit QuadraticFamily(int nx) : nx_(nx) {}
+  explicit QuadraticFamily(int nx) : nx_(nx), start_(1, 0) {}
 
   int nx() const { return nx_; }
   int size() const { return static_cast<int>(constant_.size()); }
@@ -126,21 +127,26 @@ class QuadraticFamily {
 
  private:
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  struct Product {
+  /// The immutable part of a product, shared (not copied) between families: copying, selecting
+  /// and stacking families is then cheap.
+  struct Factors {
     Matrix f, g;          // alpha matrices of the factors, (nx+1) × (d_f+1) and (nx+1) × (d_g+1)
     RowMatrix df, dg;     // their gradients ∇f_j, ∇g_i as contiguous rows: (d+1) × nx
     Matrix w;             // Eq. 27 weights C(d_f,j) C(d_g,i) / C(d_f+d_g, i+j), (d_f+1) × (d_g+1)
+    Vector f0, g0;        // constant parts f_j(0), g_i(0)
     bool square = false;  // f == g: half the work
-    int offset = 0;       // of its coefficients in the stacked product vector
     // Columns of x that each factor depends on: [f_lo, f_hi) and [g_lo, g_hi) (empty for a
-    // constant factor); [lo, hi) their union's hull. Trajectory factors built from one
-    // coordinate depend on about half of x, so the loops run over these ranges only.
+    // constant factor). Trajectory factors built from one coordinate depend on about half of x,
+    // so the loops run over these ranges only.
     int f_lo = 0, f_hi = 0, g_lo = 0, g_hi = 0;
+  };
+  struct Product {
+    std::shared_ptr<const Factors> d;
+    int offset = 0;  // of its coefficients in the stacked product vector
     // Set by prepare() (derived, hence mutable): the ranges widened to the family's kernel width
     // (see width_), starting at pf_lo and pg_lo, and [lo, hi) covering both.
     mutable int pf_lo = 0, pg_lo = 0, fw = 0, gw = 0, lo = 0, hi = 0;
-    Vector f0, g0;  // constant parts f_j(0), g_i(0)
-    int length() const { return static_cast<int>(f.cols() + g.cols() - 1); }
+    int length() const { return static_cast<int>(d->f.cols() + d->g.cols() - 1); }
   };
   struct Entry {
     int index;  // into the stacked product coefficients
@@ -151,21 +157,22 @@ class QuadraticFamily {
   /// Adds o's products (shared where equal) and returns the map old stacked index → new.
   std::vector<int> merge_products(const QuadraticFamily& o);
   void evaluate_products(const Eigen::Ref<const Vector>& x, bool jacobian) const;
-  void refresh_views() const;
 
   int nx_ = 0;
   int stacked_ = 0;  // total product coefficients
   std::vector<Product> products_;
-  std::vector<std::vector<Entry>> rows_;  // per function
+  // Function k = Σ over entries_[start_[k] .. start_[k+1]) (CSR) + constant_[k].
+  std::vector<int> start_;
+  std::vector<Entry> entries_;
   Vector constant_;
   // scratch (mutable: evaluation is logically const)
   mutable Vector fv_, gv_, pv_, lam_;
   mutable RowMatrix pjac_;  // stacked product gradients, one contiguous row each
   mutable Eigen::VectorXi range_lo_, range_hi_;  // per stacked coefficient: its product's [lo, hi)
-  // For the kernels: raw views of the products (pointers refreshed before every use, so that
-  // copies stay valid), their offsets, and rows_ in CSR form (set by prepare()).
+  // For the kernels (set by prepare()): raw views of the products (into the shared Factors),
+  // their offsets, and the entries as separate index and coefficient arrays.
   mutable std::vector<detail::ProductView> views_;
-  mutable Eigen::VectorXi offsets_, row_start_, entry_index_;
+  mutable Eigen::VectorXi offsets_, entry_index_;
   mutable Vector entry_coef_;
   mutable Matrix m_, am_, hacc_;
   mutable bool prepared_ = false;
