@@ -403,22 +403,35 @@ class ProblemBuilder {
     const QuadraticFamily kept = f.select(keep);
     // One group for the dynamics (and camera) constraints, one per clearance: the no-fly zone
     // and each other UAV, which screening may leave out.
+    // Groups: each clearance (the no-fly zone, each other UAV) and each speed bound on its own,
+    // all screenable; the turn-rate pair and the camera together, never screened (they are
+    // usually active).
     const bool clearance = kind == ConstraintKind::kNoFly || kind == ConstraintKind::kSeparation;
+    const bool speed = kind == ConstraintKind::kSpeedMin || kind == ConstraintKind::kSpeedMax;
+    const bool screenable = clearance || speed;
     TrajectoryProblem::Group* g = nullptr;
     for (auto& h : p_.groups_)
-      if (h.screenable == clearance && (!clearance || (h.kind == kind && h.other == other))) g = &h;
+      if (h.screenable == screenable && (!screenable || (h.kind == kind && h.other == other)))
+        g = &h;
     if (g == nullptr) {
       p_.groups_.push_back({});
       g = &p_.groups_.back();
-      g->screenable = clearance;
+      g->screenable = screenable;
       g->kind = kind;
       g->other = other;
       g->family = QuadraticFamily(p_.nx_);
+      // Screening thresholds on the scaled coefficients (convex hull, Property A.1).
+      const double vmin = limits_.speed_min, vmax = limits_.speed_max;
       if (clearance) {
-        // Scaled coefficients are (‖d‖² − r²)/r²: every one ≥ ((r + margin)² − r²)/r² puts the
-        // start guess at least `margin` beyond the radius (convex hull, Property A.1).
+        // (‖d‖² − r²)/r² ≥ ((r + margin)² − r²)/r²: the guess stays `margin` beyond the radius.
         const double r = radius, rm = radius + opt_.screening_margin;
         g->threshold = (rm * rm - r * r) / (r * r);
+      } else if (kind == ConstraintKind::kSpeedMin) {
+        // (‖ṗ‖² − v_min²)/v_max² ≥ ((1.5 v_min)² − v_min²)/v_max²: the guess flies ≥ 1.5 v_min.
+        g->threshold = 1.25 * vmin * vmin / (vmax * vmax);
+      } else if (kind == ConstraintKind::kSpeedMax) {
+        // (v_max² − ‖ṗ‖²)/v_max² ≥ 1 − 0.8²: the guess flies ≤ 0.8 v_max.
+        g->threshold = 0.36;
       }
     }
     if (!g->blocks.empty() && g->blocks.back().kind == kind && g->blocks.back().other == other) {

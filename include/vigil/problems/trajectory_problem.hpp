@@ -53,11 +53,12 @@ struct FormulationOptions {
   /// Safety back-off: every bound is tightened by this fraction (≥ 0, < 0.1) of its scale so that
   /// a solution accurate to the solver's constraint tolerance still certifies. Default 1e-6.
   double backoff = 1e-6;
-  /// Clearance screening, m (≥ 0; infinity disables it): a no-fly zone or another UAV whose
-  /// coefficient bound puts the start guess more than this far beyond its radius is left out of
-  /// the solve. solve() re-enables any such group the solution violates and solves again, so the
-  /// result satisfies every constraint either way; screening only saves the work of constraints
-  /// that stay inactive. Default 15 m.
+  /// Constraint screening, m (≥ 0; infinity disables all screening): a no-fly zone or another
+  /// UAV whose coefficient bound puts the start guess more than this far beyond its radius is
+  /// left out of the solve, and so is a speed bound the start guess keeps clear of (speed
+  /// ≥ 1.5 v_min, ≤ 0.8 v_max). solve() re-enables any such group the solution violates and
+  /// solves again, so the result satisfies every constraint either way; screening only saves the
+  /// work of constraints that stay inactive. Default 15 m.
   double screening_margin = 15.0;
 
   std::optional<std::string> validate() const;
@@ -155,7 +156,8 @@ class TrajectoryProblem final : public solver::Problem {
   const Vector& initial_guess() const { return initial_; }
   /// Further start points for retries (possibly empty). A flight offers the same Dubins path
   /// flown with a time warp (slow then fast, fast then slow), so that the UAV passes a crossing
-  /// UAV's path at another time.
+  /// UAV's path at another time; a monitoring piece the same pursuit with its speed relaxing to
+  /// 30 % less or more.
   const std::vector<Vector>& alternative_guesses() const { return alternatives_; }
 
   int degree() const { return degree_; }
@@ -179,7 +181,7 @@ class TrajectoryProblem final : public solver::Problem {
   TrajectoryProblem() = default;
   void finalise();
   void rebuild();  // constraints_ and blocks_ from the enabled groups
-  void screen();   // disables the clearance groups far from the initial guess
+  void screen();   // disables the screenable groups far from the initial guess
 
   /// Constraints that are enabled or screened out together.
   struct Group {
