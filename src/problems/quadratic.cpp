@@ -537,6 +537,28 @@ VIGIL_KERNEL void assemble_kernel(int rows, int nx, const int* __restrict start,
   }
 }
 
+/// Like assemble_kernel, into the transposed Jacobian (column r at out + r·ld, contiguous).
+VIGIL_KERNEL void assemble_t_kernel(int rows, int nx, const int* __restrict start,
+                                    const int* __restrict index, const double* __restrict coef,
+                                    const int* __restrict lo, const int* __restrict hi,
+                                    const double* __restrict constant, const double* __restrict pv,
+                                    const double* __restrict pj, double* __restrict values,
+                                    double* __restrict out, Eigen::Index ld) {
+  for (int r = 0; r < rows; ++r) {
+    double v = constant[r];
+    double* col = out + static_cast<size_t>(r) * ld;
+    for (int c = 0; c < nx; ++c) col[c] = 0.0;
+    for (int e = start[r]; e < start[r + 1]; ++e) {
+      const int k = index[e];
+      const double ce = coef[e];
+      v += ce * pv[k];
+      const double* src = pj + static_cast<size_t>(k) * nx;
+      for (int c = lo[k]; c < hi[k]; ++c) col[c] += ce * src[c];
+    }
+    values[r] = v;
+  }
+}
+
 template <int W>
 void run_products(const std::vector<ProductView>& views, const int* offsets, const double* x,
                   double* fv, double* gv, double* pv, double* pj, bool jacobian) {
@@ -599,6 +621,15 @@ void QuadraticFamily::values_jacobian(const Eigen::Ref<const Vector>& x, Eigen::
   assemble_kernel(size(), nx_, start_.data(), entry_index_.data(), entry_coef_.data(),
                   range_lo_.data(), range_hi_.data(), constant_.data(), pv_.data(), pjac_.data(),
                   am_.data(), values.data(), jacobian.data(), jacobian.outerStride());
+}
+
+void QuadraticFamily::values_jacobian_t(const Eigen::Ref<const Vector>& x,
+                                        Eigen::Ref<Vector> values,
+                                        Eigen::Ref<Matrix> jacobian_t) const {
+  evaluate_products(x, true);
+  assemble_t_kernel(size(), nx_, start_.data(), entry_index_.data(), entry_coef_.data(),
+                    range_lo_.data(), range_hi_.data(), constant_.data(), pv_.data(), pjac_.data(),
+                    values.data(), jacobian_t.data(), jacobian_t.outerStride());
 }
 
 void QuadraticFamily::add_weighted_hessian(const Eigen::Ref<const Vector>& w,

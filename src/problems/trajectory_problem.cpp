@@ -720,6 +720,12 @@ void TrajectoryProblem::constraints_jacobian(const solver::ConstVectorRef& x,
   constraints_.values_jacobian(x, values, jacobian);
 }
 
+void TrajectoryProblem::constraints_jacobian_t(const solver::ConstVectorRef& x,
+                                               solver::VectorRef values,
+                                               solver::MatrixRef jacobian_t) {
+  constraints_.values_jacobian_t(x, values, jacobian_t);
+}
+
 bool TrajectoryProblem::lagrangian_hessian(const solver::ConstVectorRef& x, double sigma,
                                            const solver::ConstVectorRef& weights_c,
                                            const solver::ConstVectorRef& weights_h,

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <new>
 #include <vector>
 
 namespace vigil::solver {
@@ -61,13 +62,21 @@ struct DenseInteriorPoint::Workspace {
   Vector bound_value;
 
   Vector x, x_trial, dx, dx2, grad, r_d, r1, u, tmp_n;
-  Vector c, c_trial;                                                      // m
-  Matrix jac, jac_scaled;                                                 // m × n
-  Vector h, h_trial, h2, y, dy, dy2, wh, rhs_p;                           // p
-  Matrix eq_jac, v_np;                                                    // p × n, n × p
-  Matrix schur;                                                           // p × p
-  Vector g, s, z, ds, ds2, dz, r_p, rp2, sigma, s_trial, wc, viol, corr;  // mt (wc: m)
-  Matrix hess, kkt;                                                       // n × n
+  Vector h, h_trial, h2, y, dy, dy2, wh, rhs_p;  // p
+  Matrix eq_jac, v_np;                           // p × n, n × p
+  Matrix schur;                                  // p × p
+  Matrix hess, kkt;                              // n × n
+  // Everything whose size depends on m lives in one pool that only grows: trajectory problems of
+  // different sizes (the constraint count changes from problem to problem) then reuse it instead
+  // of freeing and reallocating ≈ 100 KB per solve.
+  using VMap = Eigen::Map<Vector>;
+  using MMap = Eigen::Map<Matrix>;
+  std::vector<double> pool;
+  VMap c{nullptr, 0}, c_trial{nullptr, 0}, wc{nullptr, 0};  // m
+  MMap jt{nullptr, 0, 0}, jt_scaled{nullptr, 0, 0};  // n × m: transposed Jacobian, column i = ∇c_i
+  VMap g{nullptr, 0}, s{nullptr, 0}, z{nullptr, 0}, ds{nullptr, 0}, ds2{nullptr, 0}, dz{nullptr, 0},
+      r_p{nullptr, 0}, rp2{nullptr, 0}, sigma{nullptr, 0}, s_trial{nullptr, 0}, viol{nullptr, 0},
+      corr{nullptr, 0};  // mt
   Eigen::LLT<Matrix> llt;
   Eigen::LLT<Matrix> llt_schur;
   struct FilterEntry {
@@ -75,30 +84,45 @@ struct DenseInteriorPoint::Workspace {
   };
   std::vector<FilterEntry> filter;  // capacity kept between solves
 
+  /// Sizes everything for (n, m, p, nb); lower/upper are the caller's. Allocates only when n or
+  /// p change or the pool must grow.
   void resize(int n_, int m_, int p_, int nb_) {
     if (n == n_ && m == m_ && p == p_ && nb == nb_) return;
+    const bool new_n = n != n_, new_p = p != p_ || new_n;
     n = n_, m = m_, p = p_, nb = nb_, mt = m_ + nb_;
-    for (Vector* v : {&lower, &upper, &x, &x_trial, &dx, &dx2, &grad, &r_d, &r1, &u, &tmp_n})
-      v->setZero(n);
+    if (new_n) {
+      for (Vector* v : {&x, &x_trial, &dx, &dx2, &grad, &r_d, &r1, &u, &tmp_n}) v->setZero(n);
+      hess.setZero(n, n);
+      kkt.setZero(n, n);
+      // Factorising an identity sizes the decomposition's storage (and initialises its state).
+      llt.compute(Matrix::Identity(n, n));
+    }
+    if (new_p) {
+      for (Vector* v : {&h, &h_trial, &h2, &y, &dy, &dy2, &wh, &rhs_p}) v->setZero(p);
+      eq_jac.setZero(p, n);
+      v_np.setZero(n, p);
+      schur.setZero(p, p);
+      llt_schur.compute(Matrix::Identity(p, p));
+    }
     bound_index.setZero(nb);
     bound_sign.setZero(nb);
     bound_value.setZero(nb);
-    c.setZero(m);
-    c_trial.setZero(m);
-    wc.setZero(m);
-    jac.setZero(m, n);
-    jac_scaled.setZero(m, n);
-    for (Vector* v : {&h, &h_trial, &h2, &y, &dy, &dy2, &wh, &rhs_p}) v->setZero(p);
-    eq_jac.setZero(p, n);
-    v_np.setZero(n, p);
-    schur.setZero(p, p);
-    for (Vector* v : {&g, &s, &z, &ds, &ds2, &dz, &r_p, &rp2, &sigma, &s_trial, &viol, &corr})
-      v->setZero(mt);
-    hess.setZero(n, n);
-    kkt.setZero(n, n);
-    // Factorising an identity sizes the decompositions' storage (and initialises their state).
-    llt.compute(Matrix::Identity(n, n));
-    llt_schur.compute(Matrix::Identity(p, p));
+    const size_t need = static_cast<size_t>(3 * m + 2 * m * n + 12 * mt);
+    if (pool.size() < need) pool.assign(need + need / 2, 0.0);
+    double* at = pool.data();
+    auto take = [&at](VMap& v, int size) {
+      new (&v) VMap(at, size);
+      v.setZero();
+      at += size;
+    };
+    for (VMap* v : {&c, &c_trial, &wc}) take(*v, m);
+    for (MMap* a : {&jt, &jt_scaled}) {
+      new (a) MMap(at, n, m);
+      a->setZero();
+      at += static_cast<size_t>(m) * n;
+    }
+    for (VMap* v : {&g, &s, &z, &ds, &ds2, &dz, &r_p, &rp2, &sigma, &s_trial, &viol, &corr})
+      take(*v, mt);
   }
 };
 
@@ -180,16 +204,7 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     }
     nb += std::isfinite(w.lower[k]) + std::isfinite(w.upper[k]);
   }
-  {
-    // resize() may reset lower/upper; keep them.
-    const bool same = w.n == n && w.m == m && w.p == p && w.nb == nb;
-    if (!same) {
-      Vector lo = w.lower, up = w.upper;  // allocation only when the size changes
-      w.resize(n, m, p, nb);
-      w.lower = lo;
-      w.upper = up;
-    }
-  }
+  w.resize(n, m, p, nb);
   resize_result(result, n, m, p);
   const int mt = w.mt;
   {
@@ -204,7 +219,7 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
 
   // ---- helpers
   // ------------------------------------------------------------------------------------
-  auto bound_rows = [&](const Vector& x, Vector& g) {
+  auto bound_rows = [&](const Vector& x, auto& g) {
     for (int k = 0; k < nb; ++k)
       g[m + k] = w.bound_sign[k] * (x[w.bound_index[k]] - w.bound_value[k]);
   };
@@ -223,9 +238,9 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     ++result.function_evaluations;
     ++result.gradient_evaluations;
     double f = problem.objective_gradient(w.x, w.grad);
-    if (m > 0) problem.constraints_jacobian(w.x, w.c, w.jac);
+    if (m > 0) problem.constraints_jacobian_t(w.x, w.c, w.jt);
     if (p > 0) problem.equalities_jacobian(w.x, w.h, w.eq_jac);
-    if (!std::isfinite(f) || !w.grad.allFinite() || !w.c.allFinite() || !w.jac.allFinite() ||
+    if (!std::isfinite(f) || !w.grad.allFinite() || !w.c.allFinite() || !w.jt.allFinite() ||
         !w.h.allFinite() || !w.eq_jac.allFinite())
       return std::numeric_limits<double>::quiet_NaN();
     w.g.head(m) = w.c;
@@ -233,11 +248,11 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     return f;
   };
   // Jᵀ v over general and bound rows, accumulated into out (out += sign · Jᵀ v).
-  auto add_jt = [&](const Vector& v, double sign, Vector& out) {
-    if (m > 0) out.noalias() += sign * (w.jac.transpose() * v.head(m));
+  auto add_jt = [&](const auto& v, double sign, Vector& out) {
+    if (m > 0) out.noalias() += sign * (w.jt * v.head(m));
     for (int k = 0; k < nb; ++k) out[w.bound_index[k]] += sign * w.bound_sign[k] * v[m + k];
   };
-  auto violation_at = [&](const Vector& gv, const Vector& hv) {
+  auto violation_at = [&](const auto& gv, const Vector& hv) {
     double v = 0.0;
     for (int i = 0; i < m; ++i) v = std::max(v, -gv[i]);
     if (p > 0) v = std::max(v, hv.cwiseAbs().maxCoeff());
@@ -349,13 +364,13 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
         w.viol[i] = std::max(0.0, -w.g[i]);
         vnorm2 += w.viol[i] * w.viol[i];
       }
-      if (m > 0) w.tmp_n.noalias() -= w.jac.transpose() * w.viol.head(m);
+      if (m > 0) w.tmp_n.noalias() -= w.jt * w.viol.head(m);
       if (p > 0) {
         w.tmp_n.noalias() += w.eq_jac.transpose() * w.h;
         vnorm2 += w.h.squaredNorm();
       }
       double jscale = 1.0;
-      if (m > 0) jscale = std::max(jscale, w.jac.rowwise().norm().maxCoeff());
+      if (m > 0) jscale = std::max(jscale, w.jt.colwise().norm().maxCoeff());
       if (p > 0) jscale = std::max(jscale, w.eq_jac.rowwise().norm().maxCoeff());
       const bool stationary =
           w.tmp_n.lpNorm<Eigen::Infinity>() <= kInfeasStationary * jscale * std::sqrt(vnorm2);
@@ -414,8 +429,8 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     w.sigma = w.z.cwiseQuotient(w.s);
     w.kkt.triangularView<Eigen::Lower>() = w.hess;
     if (m > 0) {
-      w.jac_scaled = w.sigma.head(m).cwiseSqrt().asDiagonal() * w.jac;
-      w.kkt.selfadjointView<Eigen::Lower>().rankUpdate(w.jac_scaled.transpose());
+      w.jt_scaled = w.jt * w.sigma.head(m).cwiseSqrt().asDiagonal();
+      w.kkt.selfadjointView<Eigen::Lower>().rankUpdate(w.jt_scaled);
     }
     for (int k = 0; k < nb; ++k) {
       const int i = w.bound_index[k];
@@ -460,8 +475,7 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     }
     // Primal step for primal residuals (rp, hres): K dx − Aᵀ dy = r1, A dx = −hres, with
     // r1 = −r_d + Jᵀ(μ/s − z − Σ rp), and ds = J dx + rp (N&W Eq. 19.12 eliminated).
-    auto primal_step = [&](const Vector& rp, const Vector& hres, Vector& dx, Vector& ds,
-                           Vector& dy) {
+    auto primal_step = [&](const auto& rp, const Vector& hres, Vector& dx, auto& ds, Vector& dy) {
       w.r1 = -w.r_d;
       ds = ((mu - w.corr.array()) / w.s.array() - w.z.array() - w.sigma.array() * rp.array())
                .matrix();
@@ -478,7 +492,7 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
       } else {
         dx = w.u;
       }
-      if (m > 0) ds.head(m).noalias() = w.jac * dx;
+      if (m > 0) ds.head(m).noalias() = w.jt.transpose() * dx;
       for (int k = 0; k < nb; ++k) ds[m + k] = w.bound_sign[k] * dx[w.bound_index[k]];
       ds += rp;
     };

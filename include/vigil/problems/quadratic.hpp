@@ -120,6 +120,10 @@ class QuadraticFamily {
   /// values and the Jacobian (K × nx, row k = ∇q_kᵀ).
   void values_jacobian(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> values,
                        Eigen::Ref<Matrix> jacobian) const;
+  /// values and the transposed Jacobian (nx × K, column k = ∇q_k): contiguous gradients, the
+  /// faster layout.
+  void values_jacobian_t(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> values,
+                         Eigen::Ref<Matrix> jacobian_t) const;
   /// hessian += Σ_k w_k ∇²q_k (constant in x).
   void add_weighted_hessian(const Eigen::Ref<const Vector>& w, Eigen::Ref<Matrix> hessian) const;
   /// Sizes the internal scratch; called once after building (evaluation calls it if needed).

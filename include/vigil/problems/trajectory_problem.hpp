@@ -137,6 +137,8 @@ class TrajectoryProblem final : public solver::Problem {
   void constraints(const solver::ConstVectorRef& x, solver::VectorRef values) override;
   void constraints_jacobian(const solver::ConstVectorRef& x, solver::VectorRef values,
                             solver::MatrixRef jacobian) override;
+  void constraints_jacobian_t(const solver::ConstVectorRef& x, solver::VectorRef values,
+                              solver::MatrixRef jacobian_t) override;
   bool lagrangian_hessian(const solver::ConstVectorRef& x, double sigma,
                           const solver::ConstVectorRef& weights_c,
                           const solver::ConstVectorRef& weights_h,

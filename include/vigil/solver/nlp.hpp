@@ -70,6 +70,19 @@ class Problem {
     (void)values;
     (void)jacobian;
   }
+  /// c(x) into `values` and the transposed Jacobian into `jacobian_t` (n × m, column i = ∇c_i):
+  /// the layout the back ends work with (each gradient contiguous). The default calls
+  /// constraints_jacobian() and transposes through a scratch matrix kept in the problem (sized on
+  /// the first call, so still allocation-free afterwards); override it when the gradients are
+  /// naturally produced row by row.
+  virtual void constraints_jacobian_t(const ConstVectorRef& x, VectorRef values,
+                                      MatrixRef jacobian_t) {
+    if (jacobian_scratch_.rows() != jacobian_t.cols() ||
+        jacobian_scratch_.cols() != jacobian_t.rows())
+      jacobian_scratch_.resize(jacobian_t.cols(), jacobian_t.rows());
+    constraints_jacobian(x, values, jacobian_scratch_);
+    jacobian_t = jacobian_scratch_.transpose();
+  }
 
   /// h(x) into `values` (size p). Not called when p = 0.
   virtual void equalities(const ConstVectorRef& x, VectorRef values) {
@@ -98,6 +111,9 @@ class Problem {
     (void)hessian;
     return false;
   }
+
+ private:
+  Eigen::MatrixXd jacobian_scratch_;  // for the default constraints_jacobian_t()
 };
 
 /// How a solve ended. Solver status only: API misuse (bad options, wrong sizes) is kInvalidOptions

@@ -19,7 +19,7 @@ struct Context {
   Problem* problem = nullptr;
   Result* result = nullptr;
   Vector x, c, h, lower, upper, tol_c, tol_h;
-  Matrix jac, eq_jac;
+  Matrix eq_jac;
   bool non_finite = false;
 };
 
@@ -60,8 +60,10 @@ static void vigil_nlopt_inequalities(unsigned m, double* out, unsigned n, const 
   auto& w = *static_cast<Context*>(data);
   Eigen::Map<const Vector> xm(x, n);
   if (grad != nullptr) {
-    w.problem->constraints_jacobian(xm, w.c, w.jac);
-    RowMajorMap(grad, m, n) = -w.jac;
+    // Row-major m × n is the column-major transposed Jacobian: written in place, then negated.
+    Eigen::Map<Matrix> jt(grad, n, m);
+    w.problem->constraints_jacobian_t(xm, w.c, jt);
+    jt = -jt;
   } else {
     w.problem->constraints(xm, w.c);
   }
@@ -111,7 +113,6 @@ void NloptSlsqp::solve(Problem& problem, const ConstVectorRef& x0, const Multipl
   w.x = x0;
   w.c.resize(m);
   w.h.resize(p);
-  w.jac.resize(m, n);
   w.eq_jac.resize(p, n);
   w.lower.resize(n);
   w.upper.resize(n);
