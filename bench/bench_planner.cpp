@@ -30,6 +30,31 @@ struct Row {
   int converged = 0;
 };
 
+/// Conservatism of the coefficient constraints: for every constraint block with a tight
+/// coefficient at the solution (scaled value ≤ 1e-6: the solver pressed it against its bound),
+/// the certified margin of the exact quantity relative to its bound, e.g. 0.02 = the certified
+/// max |ω| is 2 % below ω_max. 0 would mean no conservatism at all.
+struct Conservatism {
+  std::vector<double> relative_margin[6];  // by ConstraintKind
+};
+
+const char* kind_name(int k) {
+  return vp::to_string(static_cast<vp::ConstraintKind>(k));
+}
+
+void record_conservatism(vp::TrajectoryProblem& problem, const vs::Result& r,
+                         const vp::Certificate& cert, Conservatism& out) {
+  if (!cert.holds || problem.num_constraints() == 0) return;
+  vs::Vector c(problem.num_constraints());
+  problem.constraints(r.x, c);
+  for (const auto& b : problem.blocks()) {
+    if (c.segment(b.first, b.count).minCoeff() > 1e-6) continue;
+    for (const auto& k : cert.checks)
+      if (k.kind == b.kind && k.other == b.other && k.limit != 0.0)
+        out.relative_margin[static_cast<int>(b.kind)].push_back(k.margin / std::abs(k.limit));
+  }
+}
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -50,7 +75,7 @@ void print(const char* kind, const char* backend, const Row& r) {
 
 template <class Spec>
 void run_one(vs::Solver& solver, vp::TrajectoryProblem& problem, const Spec& spec, bool camera,
-             Row& row) {
+             Row& row, Conservatism& conservatism) {
   vp::CertificateSpec cs;
   cs.limits = spec.limits;
   cs.target = spec.target;
@@ -66,6 +91,7 @@ void run_one(vs::Solver& solver, vp::TrajectoryProblem& problem, const Spec& spe
   row.iterations.push_back(r.iterations);
   row.certified += cert.holds;
   row.converged += r.converged();
+  record_conservatism(problem, r, cert, conservatism);
 }
 
 }  // namespace
@@ -74,6 +100,7 @@ int main(int argc, char** argv) {
   int cases = 300;
   std::uint64_t seed = 2026;
   std::string which = "all";
+  vp::FormulationOptions formulation;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--cases") && i + 1 < argc)
       cases = std::atoi(argv[++i]);
@@ -81,10 +108,21 @@ int main(int argc, char** argv) {
       seed = std::strtoull(argv[++i], nullptr, 10);
     else if (!std::strcmp(argv[i], "--backend") && i + 1 < argc)
       which = argv[++i];
+    else if (!std::strcmp(argv[i], "--pieces") && i + 1 < argc)
+      formulation.pieces = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--degree") && i + 1 < argc)
+      formulation.degree = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: %s [--cases N] [--seed S] [--backend ipm|slsqp|all]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--cases N] [--seed S] [--backend ipm|slsqp|all] [--pieces K] "
+                   "[--degree N]\n",
+                   argv[0]);
       return 2;
     }
+  }
+  if (auto why = formulation.validate()) {
+    std::fprintf(stderr, "%s\n", why->c_str());
+    return 2;
   }
   std::vector<std::pair<std::string, std::unique_ptr<vs::Solver>>> backends;
   if (which == "all" || which == "ipm")
@@ -99,19 +137,36 @@ int main(int argc, char** argv) {
       "| kind       | back end             | cases |   median |      p90 |      p99 |      max |  "
       "iters | certified | converged |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  for (auto& [name, solver] : backends) {
+  Conservatism conservatism;  // of the first back end's results
+  for (size_t b = 0; b < backends.size(); ++b) {
+    auto& [name, solver] = backends[b];
     Row flight, monitoring;
+    Conservatism scratch;
+    Conservatism& cons = b == 0 ? conservatism : scratch;
     std::mt19937_64 rng(seed);
     for (int i = 0; i < cases; ++i) {
       const vp::FlightSpec f = vigil::testing::random_flight(rng);
-      vp::TrajectoryProblem p = vp::make_flight_problem(f);
-      run_one(*solver, p, f, false, flight);
+      vp::TrajectoryProblem p = vp::make_flight_problem(f, formulation);
+      run_one(*solver, p, f, false, flight, cons);
       const vp::MonitoringSpec m = vigil::testing::random_monitoring(rng);
-      vp::TrajectoryProblem q = vp::make_monitoring_problem(m);
-      run_one(*solver, q, m, true, monitoring);
+      vp::TrajectoryProblem q = vp::make_monitoring_problem(m, formulation);
+      run_one(*solver, q, m, true, monitoring, cons);
     }
     print("flight", name.c_str(), flight);
     print("monitoring", name.c_str(), monitoring);
+  }
+  if (!backends.empty()) {
+    std::printf(
+        "\nconservatism (%s): certified margin of each active constraint relative to its bound\n\n"
+        "| constraint | active cases | median | p90 | max |\n|---|---|---|---|---|\n",
+        backends.front().first.c_str());
+    for (int k = 0; k < 6; ++k) {
+      const auto& v = conservatism.relative_margin[k];
+      if (v.empty()) continue;
+      std::printf("| %-10s | %6zu | %7.4f | %7.4f | %7.4f |\n", kind_name(k), v.size(),
+                  percentile(v, 0.5), percentile(v, 0.9), *std::max_element(v.begin(), v.end()));
+    }
+    std::printf("\n");
   }
   // The planner as a mission uses it: retries (time-warped start guesses, rotated entry angles,
   // the backup back end) and the certified fallbacks. "certified" = status success; the rest
@@ -119,7 +174,9 @@ int main(int argc, char** argv) {
   {
     Row flight, monitoring;
     int unsafe_f = 0, unsafe_m = 0;
-    vigil::planner::Planner planner;
+    vigil::planner::PlannerOptions po;
+    po.formulation = formulation;
+    vigil::planner::Planner planner(po);
     std::mt19937_64 rng(seed);
     auto record = [](const vigil::planner::PlanResult& r, Row& row, int& unsafe) {
       row.ms.push_back(r.wall_time * 1e3);

@@ -80,6 +80,9 @@ std::optional<std::string> FormulationOptions::validate() const {
     return "FormulationOptions.degree = " + std::to_string(degree) + " must lie in [3, 40]";
   if (pieces < 1 || pieces > 64)
     return "FormulationOptions.pieces = " + std::to_string(pieces) + " must lie in [1, 64]";
+  if (clearance_pieces < 1 || clearance_pieces > 64)
+    return "FormulationOptions.clearance_pieces = " + std::to_string(clearance_pieces) +
+           " must lie in [1, 64]";
   if (!(backoff >= 0.0 && backoff < 0.1))
     return "FormulationOptions.backoff = " + num(backoff) + " must lie in [0, 0.1)";
   if (!(screening_margin >= 0.0))
@@ -283,7 +286,8 @@ class ProblemBuilder {
       d *= 1.0 / r2;
       return Families{{kind, d}};
     };
-    for (const auto& [a, b] : pieces(lo, hi)) add_refined(build, a, b, other, radius);
+    for (const auto& [a, b] : pieces(lo, hi, opt_.clearance_pieces))
+      add_refined(build, a, b, other, radius);
   }
 
   /// tan β (d·ṗ) ∓ d × ṗ ≥ 0, d = E − p.
@@ -364,11 +368,12 @@ class ProblemBuilder {
   double duration() const { return p_.tf_ - p_.t0_; }
 
  private:
-  std::vector<std::pair<double, double>> pieces(double a, double b) const {
+  /// `count` equal sub-intervals of [a, b] (default: FormulationOptions::pieces).
+  std::vector<std::pair<double, double>> pieces(double a, double b, int count = 0) const {
+    if (count <= 0) count = opt_.pieces;
     std::vector<std::pair<double, double>> out;
-    for (int i = 0; i < opt_.pieces; ++i)
-      out.emplace_back(a + (b - a) * i / opt_.pieces,
-                       i + 1 == opt_.pieces ? b : a + (b - a) * (i + 1) / opt_.pieces);
+    for (int i = 0; i < count; ++i)
+      out.emplace_back(a + (b - a) * i / count, i + 1 == count ? b : a + (b - a) * (i + 1) / count);
     return out;
   }
 

@@ -50,6 +50,11 @@ struct FormulationOptions {
   /// Equal sub-intervals on which each constraint's coefficients are imposed (≥ 1). More pieces:
   /// less conservatism, more constraints. Default 4.
   int pieces = 4;
+  /// Sub-intervals of the clearance constraints (no-fly zone, separation), ≥ 1. Distances to
+  /// fast-moving curves are where the hull is most conservative: with 8 instead of 4 the median
+  /// certified separation of a tight constraint falls from 2.8 to 1.6 m (D_s = 1 m), at 25 % more
+  /// solve time (bench/bench_planner.cpp). Default 4.
+  int clearance_pieces = 4;
   /// Safety back-off: every bound is tightened by this fraction (≥ 0, < 0.1) of its scale so that
   /// a solution accurate to the solver's constraint tolerance still certifies. Default 1e-6.
   double backoff = 1e-6;
