@@ -172,3 +172,55 @@ TEST(ProblemsQuadratic, ConstantRowsAreRecognised) {
   EXPECT_THROW(sq.select({2, 1}), std::invalid_argument);
   EXPECT_THROW(sq.dense_block(5), std::invalid_argument);
 }
+
+TEST(ProblemsQuadratic, FactorsOnSubRangesOfTheVariablesEvaluateLikeTheDenseForm) {
+  // Trajectory factors depend on a contiguous range of x (one coordinate); the kernels then run
+  // over that range only, widened to a compile-time width (4, 6, 8, 12, 16) or at run time. Every
+  // width, both layouts of the Jacobian and the Hessian must agree with the dense form.
+  std::mt19937_64 rng(0x5ba1);
+  for (int nx : {2, 3, 5, 7, 11, 13, 16, 21, 40}) {
+    auto ranged = [&](int lo, int hi, int degree) {
+      vp::AffinePolynomial a = random_affine(rng, nx, degree, 0.0, 4.0);
+      vp::Matrix m = a.alpha();
+      for (int r = 0; r < nx; ++r)
+        if (r < lo || r >= hi) m.row(r).setZero();
+      return vp::AffinePolynomial(m, 0.0, 4.0);
+    };
+    const int half = std::max(1, nx / 2);
+    const auto fx = ranged(0, half, 5), fy = ranged(half - 1 < 0 ? 0 : half - 1, nx, 5);
+    vp::QuadraticFamily fam = vp::QuadraticFamily::sum_of_products({{fx, fx}, {fy, fy}});
+    fam.append(vp::QuadraticFamily::product(fx, fy.elevate_to(7)));
+    fam *= 0.7;
+    fam.add_constant(-1.5);
+    const vp::QuadraticFamily copy = [&] {
+      vp::QuadraticFamily tmp = fam;  // a prepared family copied, the original destroyed
+      tmp.prepare();
+      return tmp;
+    }();
+    const vp::Vector x = random_x(rng, nx);
+    vp::Vector xt(nx + 1);
+    xt << x, 1.0;
+    const int k = copy.size();
+    vp::Vector v(k), vt(k), w(k);
+    vp::Matrix jac(k, nx), jt(nx, k), hess = vp::Matrix::Zero(nx, nx), dense_h = hess;
+    copy.values_jacobian(x, v, jac);
+    copy.values_jacobian_t(x, vt, jt);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int i = 0; i < k; ++i) w[i] = u(rng);
+    copy.add_weighted_hessian(w, hess);
+    for (int i = 0; i < k; ++i) {
+      const vp::Matrix q = copy.dense_block(i);
+      const double value = xt.dot(q * xt);
+      const vp::Vector grad = 2.0 * (q * xt).head(nx);
+      const double scale = 1.0 + q.cwiseAbs().maxCoeff() * (1.0 + xt.squaredNorm());
+      EXPECT_NEAR(v[i], value, kExact * scale) << "nx " << nx << " function " << i;
+      EXPECT_NEAR(vt[i], value, kExact * scale);
+      EXPECT_LE((jac.row(i).transpose() - grad).cwiseAbs().maxCoeff(), kExact * scale);
+      EXPECT_LE((jt.col(i) - grad).cwiseAbs().maxCoeff(), kExact * scale);
+      dense_h += 2.0 * w[i] * q.topLeftCorner(nx, nx);
+    }
+    EXPECT_LE((hess - dense_h).cwiseAbs().maxCoeff(),
+              kExact * (1.0 + dense_h.cwiseAbs().maxCoeff()))
+        << "nx " << nx;
+  }
+}

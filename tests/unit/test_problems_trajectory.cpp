@@ -240,6 +240,70 @@ TEST(ProblemsTrajectory, StartStatesThatViolateAConstraintAreReported) {
   EXPECT_TRUE(no_fly);
 }
 
+TEST(ProblemsTrajectory, HullConservatismAtTheStartIsRefinedAway) {
+  // 5.5 m from a no-fly circle of 5 m, flying straight away at 6 m/s: safe, but the first
+  // piece's fixed hull coefficients of ‖p − E‖² − R_T² are negative; halving the piece removes
+  // them, so no start violation is reported.
+  vp::MonitoringSpec m;
+  m.start = vp::UavState::from_heading(30.0, Eigen::Vector2d(30.5, 25.0), 0.0, 6.0, 0.0);
+  m.tf = 40.0;
+  m.target = moving_target(0.0, 100.0, {25.0, 25.0}, {-1.0, 0.0});
+  m.keep_in_view = false;
+  const vp::TrajectoryProblem p = vp::make_monitoring_problem(m);
+  EXPECT_TRUE(p.start_violations().empty());
+  // Refinement only splits pieces: the no-fly group is there (enabled or screened), and a start
+  // that really is inside the zone is still reported
+  // (StartStatesThatViolateAConstraintAreReported).
+  vp::TrajectoryProblem q = p;
+  q.enable_all();
+  bool no_fly = false;
+  for (const auto& b : q.blocks()) no_fly = no_fly || b.kind == vp::ConstraintKind::kNoFly;
+  EXPECT_TRUE(no_fly);
+}
+
+TEST(ProblemsTrajectory, ScreenedGroupsAreEnabledWhenTheSolutionNeedsThem) {
+  // Another UAV 200 m away at the start guess: screened out. A decision vector whose path runs
+  // through it violates the group, and enable_violated() brings it back.
+  vp::FlightSpec f = paper_flight(0, 0.3);
+  vb::Curve2d::ControlPoints c(2, 2);
+  c.col(0) = Eigen::Vector2d(-200.0, -195.0);  // hovering (a slow, tiny circle would do too)
+  c.col(1) = Eigen::Vector2d(-200.0, -195.0);
+  f.others.push_back({7, vb::Curve2d(c, 0.0, f.tf)});
+  vp::TrajectoryProblem p = vp::make_flight_problem(f);
+  EXPECT_GE(p.screened_out(), 1);
+  const int m0 = p.num_constraints();
+  for (const auto& b : p.blocks()) EXPECT_NE(b.kind, vp::ConstraintKind::kSeparation);
+  EXPECT_EQ(p.enable_violated(p.initial_guess()), 0);  // the guess satisfies every group
+  // A decision vector whose path sits on the other UAV for the middle of the flight.
+  Eigen::VectorXd times(40);
+  Eigen::Matrix2Xd points(2, 40);
+  for (int i = 0; i < 40; ++i) {
+    times[i] = f.tf * (0.2 + 0.6 * i / 39.0);
+    points.col(i) = Eigen::Vector2d(-200.0, -195.0);
+  }
+  const vp::Vector x = p.decision_fitting(times, points);
+  EXPECT_GE(p.enable_violated(x), 1);
+  EXPECT_GT(p.num_constraints(), m0);
+  bool separation = false;
+  for (const auto& b : p.blocks())
+    separation = separation || b.kind == vp::ConstraintKind::kSeparation;
+  EXPECT_TRUE(separation);
+  // The transposed Jacobian is the transpose of the Jacobian, whatever the layout.
+  vp::Vector v1(p.num_constraints()), v2(p.num_constraints());
+  vp::Matrix j(p.num_constraints(), p.num_variables()), jt(p.num_variables(), p.num_constraints());
+  p.constraints_jacobian(x, v1, j);
+  p.constraints_jacobian_t(x, v2, jt);
+  EXPECT_EQ((v1 - v2).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LE((j.transpose() - jt).cwiseAbs().maxCoeff(), 1e-12 * (1 + j.cwiseAbs().maxCoeff()));
+  // Flights offer two time-warped alternatives with the same fixed ends.
+  ASSERT_EQ(p.alternative_guesses().size(), 2u);
+  for (const auto& a : p.alternative_guesses()) {
+    const vb::Curve2d t = p.trajectory(a), t0 = p.trajectory(p.initial_guess());
+    EXPECT_LT((t(f.tf) - t0(f.tf)).norm(), kBoundary * 100);
+    EXPECT_GT((t(0.5 * f.tf) - t0(0.5 * f.tf)).norm(), 1.0);  // a different timing
+  }
+}
+
 TEST(Dubins, ShortestPathsReachTheGoalPose) {
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<double> u(-100.0, 100.0), h(-kPi, kPi), r(1.0, 20.0);

@@ -209,15 +209,19 @@ TEST(SolverInteriorPoint, WarmStartReducesIterations) {
   std::printf("warm-start iterations %d vs cold %d\n", warm_total, cold_total);
 }
 
-TEST(SolverInteriorPoint, AdaptiveBarrierAlsoSolvesKnownProblems) {
-  Options o;
-  o.barrier = Options::Barrier::kAdaptive;
-  DenseInteriorPoint solver(o);
-  for (KnownProblem& kp : known_problems()) {
-    const Result r = solver.solve(*kp.problem, kp.x0);
-    SCOPED_TRACE(kp.name + ": " + r.brief_report());
-    ASSERT_EQ(r.status, Status::kConverged);
-    EXPECT_NEAR(r.objective, kp.f_star, 1e-6 * (1 + std::abs(kp.f_star)));
+TEST(SolverInteriorPoint, EveryBarrierRuleSolvesKnownProblems) {
+  for (Options::Barrier b : {Options::Barrier::kMonotone, Options::Barrier::kAdaptive,
+                             Options::Barrier::kPredictorCorrector}) {
+    Options o;
+    o.barrier = b;
+    DenseInteriorPoint solver(o);
+    for (KnownProblem& kp : known_problems()) {
+      const Result r = solver.solve(*kp.problem, kp.x0);
+      SCOPED_TRACE(kp.name + " (barrier rule " + std::to_string(static_cast<int>(b)) +
+                   "): " + r.brief_report());
+      ASSERT_EQ(r.status, Status::kConverged);
+      EXPECT_NEAR(r.objective, kp.f_star, 1e-6 * (1 + std::abs(kp.f_star)));
+    }
   }
 }
 
