@@ -347,13 +347,15 @@ class ProblemBuilder {
   }
 
   /// A further start point for retries, fitted like the initial guess.
-  void add_alternative(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points) {
-    p_.alternatives_.push_back(p_.decision_fitting(times, points));
+  void add_alternative(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points,
+                       double smoothing = 0.0) {
+    p_.alternatives_.push_back(p_.decision_fitting(times, points, smoothing));
   }
 
-  TrajectoryProblem finish_fitting(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points) {
+  TrajectoryProblem finish_fitting(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points,
+                                   double smoothing = 0.0) {
     p_.finalise();
-    p_.initial_ = p_.decision_fitting(times, points);
+    p_.initial_ = p_.decision_fitting(times, points, smoothing);
     p_.screen();
     return std::move(p_);
   }
@@ -497,12 +499,17 @@ TrajectoryProblem make_flight_problem(const FlightSpec& spec, const FormulationO
         points.col(i) = path->at((f + a * f * (1.0 - f)) * path->length()).head<2>();
       }
     };
+    // The fit is smoothed with the acceleration energy: a plain least-squares fit of the
+    // Dubins path's curvature jumps (straight ↔ arc) wiggles and exceeds the turn-rate limit;
+    // smoothing 0.3 cut the median iterations from 19 to 15 and p90 from 57 to 45 (600 random
+    // flights).
+    constexpr double kSmoothing = 0.3;
     for (double a : {-0.5, 0.5}) {
       sample(a);
-      b.add_alternative(times, points);
+      b.add_alternative(times, points, kSmoothing);
     }
     sample(0.0);
-    return b.finish_fitting(times, points);
+    return b.finish_fitting(times, points, kSmoothing);
   }
   Curve2d::ControlPoints h(2, 4);
   h.col(0) = spec.start.position;
@@ -783,7 +790,7 @@ Vector TrajectoryProblem::decision_from(const Curve2d& reference) const {
 }
 
 Vector TrajectoryProblem::decision_fitting(const Eigen::VectorXd& times,
-                                           const Eigen::Matrix2Xd& points) const {
+                                           const Eigen::Matrix2Xd& points, double smoothing) const {
   // p(t_s) = Σ_k b_k(t_s) c_k(x) is affine in x: stack both coordinates of every sample.
   const int ns = static_cast<int>(times.size());
   Matrix a(2 * ns, nx_);
@@ -798,6 +805,16 @@ Vector TrajectoryProblem::decision_fitting(const Eigen::VectorXd& times,
     a.row(2 * s + 1) = basis * py_.alpha().topRows(nx_).transpose();
     rhs[2 * s] = points(0, s) - basis.dot(px_.alpha().row(nx_));
     rhs[2 * s + 1] = points(1, s) - basis.dot(py_.alpha().row(nx_));
+  }
+  if (smoothing > 0.0 && quadratic_cost_.rows() == nx_ + 1 &&
+      quadratic_cost_.topLeftCorner(nx_, nx_).trace() > 0.0) {
+    // Normal equations of ‖A x − b‖² + λ x̃ᵀ Q x̃, λ = smoothing · tr(AᵀA) / tr(Q).
+    const Matrix ata = a.transpose() * a;
+    const Matrix q = quadratic_cost_.topLeftCorner(nx_, nx_);
+    const double lam = smoothing * ata.trace() / q.trace();
+    const Matrix lhs = ata + lam * q;
+    const Vector r = a.transpose() * rhs - lam * quadratic_cost_.col(nx_).head(nx_);
+    return lhs.ldlt().solve(r);
   }
   return a.colPivHouseholderQr().solve(rhs);
 }

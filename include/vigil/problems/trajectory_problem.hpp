@@ -156,10 +156,14 @@ class TrajectoryProblem final : public solver::Problem {
   Vector decision_from(const Curve2d& reference) const;
   /// The decision vector whose trajectory fits the points (columns) at the given times best in
   /// the least-squares sense.
-  Vector decision_fitting(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points) const;
-  /// A start point: for a flight, the least-squares fit of the shortest Dubins path between the
-  /// fixed start and end poses flown at constant speed; for a monitoring piece, the start state
-  /// continued with constant acceleration.
+  /// smoothing > 0 adds smoothing · tr(AᵀA)/tr(Q) times the problem's quadratic cost x̃ᵀQx̃
+  /// (a flight's acceleration energy) to the least-squares objective.
+  Vector decision_fitting(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points,
+                          double smoothing = 0.0) const;
+  /// A start point: for a flight, the smoothed least-squares fit of the shortest Dubins path
+  /// between the fixed start and end poses flown at constant speed; for a monitoring piece, the
+  /// fit of a simulated pursuit (steering at the predicted target while the speed relaxes to v_m).
+  /// docs/formulation.md says why.
   const Vector& initial_guess() const { return initial_; }
   /// Further start points for retries (possibly empty). A flight offers the same Dubins path
   /// flown with a time warp (slow then fast, fast then slow), so that the UAV passes a crossing
