@@ -10,6 +10,7 @@
 #include <random>
 
 #include "unit/test_solver_problems.hpp"
+#include "vigil/problems/trajectory_problem.hpp"
 #include "vigil/solver/dense_interior_point.hpp"
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
@@ -87,6 +88,30 @@ TEST(SolverAllocation, SecondSolveOfSameSizeDoesNotAllocate) {
   const long n3 = count_allocations([&] { solver.solve(*hs.problem, hs.x0, nullptr, rh); });
   EXPECT_TRUE(rh.converged());
   EXPECT_EQ(n3, 0) << "HS71 (bounds + equality)";
+
+  // A real flight problem (the paper's first flight of UAV 0, with a crossing UAV): its
+  // evaluation kernels and the solver's pooled workspace allocate nothing either.
+  problems::FlightSpec f;
+  f.start = problems::UavState::from_heading(0.0, Eigen::Vector2d(0.0, 0.0), 0.0, 3.0, 0.0);
+  f.tf = 30.0;
+  bernstein::Curve2d::ControlPoints t(2, 2);
+  t.col(0) = Eigen::Vector2d(25.0, 25.0);
+  t.col(1) = Eigen::Vector2d(115.0, 25.0);
+  f.target = bernstein::Curve2d(t, 0.0, 30.0);
+  f.entry_angle = 0.0;
+  bernstein::Curve2d::ControlPoints o(2, 2);
+  o.col(0) = Eigen::Vector2d(20.0, -20.0);
+  o.col(1) = Eigen::Vector2d(20.0, 40.0);
+  f.others.push_back({1, bernstein::Curve2d(o, 0.0, 30.0)});
+  problems::TrajectoryProblem flight = problems::make_flight_problem(f);
+  Result rf;
+  solver.solve(flight, flight.initial_guess(), nullptr, rf);
+  ASSERT_TRUE(rf.converged()) << rf.brief_report();
+  const long n4 =
+      count_allocations([&] { solver.solve(flight, flight.initial_guess(), nullptr, rf); });
+  EXPECT_TRUE(rf.converged());
+  EXPECT_GT(rf.iterations, 3);
+  EXPECT_EQ(n4, 0) << "trajectory problem, " << rf.iterations << " iterations";
 #endif
 }
 
