@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <vector>
 
 namespace vigil::bernstein {
@@ -20,12 +19,8 @@ constexpr double kMinWidth = 1e-13;
 /// Newton iterations for the minimiser on a convex sub-interval.
 constexpr int kNewtonIterations = 60;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+/// Shortest round-trip text of v, for messages.
+constexpr auto num = &vigil::bernstein::detail::format_number;
 
 struct Node {
   double a, b;   // normalised sub-interval of [0, 1]

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <vector>
 
 #include "vigil/bernstein/binomial.hpp"
@@ -27,12 +26,8 @@ constexpr double kMaxCoordinate = 1e150;
 /// GJK lower bounds of a node are computed to this fraction of the search tolerance.
 constexpr double kGjkToleranceFraction = 0.05;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+/// Shortest round-trip text of v, for messages.
+constexpr auto num = &vigil::bernstein::detail::format_number;
 
 Distance invalid(std::string message) {
   Distance d;

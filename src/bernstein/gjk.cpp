@@ -1,7 +1,8 @@
 #include "vigil/bernstein/gjk.hpp"
 
 #include <cmath>
-#include <sstream>
+
+#include "vigil/bernstein/curve.hpp"
 
 namespace vigil::bernstein {
 
@@ -249,12 +250,8 @@ double max_norm(const double* p, int n, const Vec<Dim>& c) {
   return std::isfinite(sum) ? std::sqrt(static_cast<double>(Dim)) * m : sum;
 }
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+/// Shortest round-trip text of v, for messages.
+constexpr auto num = &vigil::bernstein::detail::format_number;
 
 }  // namespace
 

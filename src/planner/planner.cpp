@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "vigil/solver/dense_interior_point.hpp"
@@ -19,12 +18,8 @@ using problems::TrajectoryProblem;
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
+/// Shortest round-trip text of v, for messages.
+constexpr auto num = &vigil::bernstein::detail::format_number;
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();

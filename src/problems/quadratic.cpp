@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "vigil/bernstein/binomial.hpp"
 #include "vigil/bernstein/curve.hpp"
@@ -371,8 +372,8 @@ void QuadraticFamily::prepare() const {
     entry_index_[e] = entries_[e].index;
     entry_coef_[e] = entries_[e].c;
   }
-  am_.resize(std::max(nx_, 1), dmax);
   hacc_.resize(nx_, nx_);
+  jt_.resize(nx_, size());
   m_.resize(std::max(nx_, 1), dmax);  // the (A M) block of the Hessian kernel
   prepared_ = true;
 }
@@ -409,6 +410,18 @@ inline int width_of(int runtime) {
   }
 }
 
+/// Values of the degree-d factor's coefficients at x: out[j] = c0[j] + ∇_j · x over the
+/// `width` columns from `lo` (inlined into the kernels, so compiled for their targets).
+inline void factor_values(const double* grad, const double* c0, int d, int nx, int lo, int width,
+                          const double* __restrict x, double* __restrict out) {
+  for (int j = 0; j <= d; ++j) {
+    const double* g = grad + static_cast<size_t>(j) * nx + lo;
+    double v = 0.0;
+    for (int c = 0; c < width; ++c) v += g[c] * x[lo + c];
+    out[j] = c0[j] + v;
+  }
+}
+
 /// Coefficients of f·g into pv (length m+n+1) and, when jac is not null, their gradients into
 /// the rows of jac (stride nx) over the columns [lo, hi). fv, gv: scratch of length m+1, n+1.
 template <int W>
@@ -417,23 +430,11 @@ VIGIL_KERNEL void product_kernel(const ProductView& p, const double* __restrict 
                                  double* __restrict pv, double* __restrict jac) {
   const int m = p.m, n = p.n, nx = p.nx;
   const int fw = width_of<W>(p.fw), gw = width_of<W>(p.gw);
-  for (int j = 0; j <= m; ++j) {
-    const double* d = p.df + static_cast<size_t>(j) * nx + p.pf_lo;
-    const double* xx = x + p.pf_lo;
-    double v = 0.0;
-    for (int c = 0; c < fw; ++c) v += d[c] * xx[c];
-    fv[j] = p.f0[j] + v;
-  }
+  factor_values(p.df, p.f0, m, nx, p.pf_lo, fw, x, fv);
   if (p.square) {
     for (int i = 0; i <= n; ++i) gv[i] = fv[i];
   } else {
-    for (int i = 0; i <= n; ++i) {
-      const double* d = p.dg + static_cast<size_t>(i) * nx + p.pg_lo;
-      const double* xx = x + p.pg_lo;
-      double v = 0.0;
-      for (int c = 0; c < gw; ++c) v += d[c] * xx[c];
-      gv[i] = p.g0[i] + v;
-    }
+    factor_values(p.dg, p.g0, n, nx, p.pg_lo, gw, x, gv);
   }
   for (int k = 0; k <= m + n; ++k) pv[k] = 0.0;
   for (int i = 0; i <= n; ++i) {
@@ -449,39 +450,26 @@ VIGIL_KERNEL void product_kernel(const ProductView& p, const double* __restrict 
   for (int k = 0; k <= m + n; ++k) {
     double* row = jac + static_cast<size_t>(k) * nx;
     for (int c = p.lo; c < p.hi; ++c) row[c] = 0.0;
+    double lg[kLocal] = {}, lf[kLocal] = {};
+    double* ag = W > 0 ? lg : row + p.pg_lo;
+    double* af = W > 0 ? lf : row + p.pf_lo;
     const int j0 = k > n ? k - n : 0, j1 = k < m ? k : m;
+    for (int j = j0; j <= j1; ++j) {
+      const int i = k - j;
+      const double wji = p.w[static_cast<size_t>(i) * (m + 1) + j];
+      const double* dgi = p.dg + static_cast<size_t>(i) * nx + p.pg_lo;
+      const double a = (p.square ? 2.0 : 1.0) * wji * fv[j];
+      for (int c = 0; c < gw; ++c) ag[c] += a * dgi[c];
+      if (!p.square) {
+        const double b = wji * gv[i];
+        const double* dfj = p.df + static_cast<size_t>(j) * nx + p.pf_lo;
+        for (int c = 0; c < fw; ++c) af[c] += b * dfj[c];
+      }
+    }
     if constexpr (W > 0) {
-      double ag[kLocal] = {}, af[kLocal] = {};
-      for (int j = j0; j <= j1; ++j) {
-        const int i = k - j;
-        const double wji = p.w[static_cast<size_t>(i) * (m + 1) + j];
-        const double* dgi = p.dg + static_cast<size_t>(i) * nx + p.pg_lo;
-        const double a = (p.square ? 2.0 : 1.0) * wji * fv[j];
-        for (int c = 0; c < W; ++c) ag[c] += a * dgi[c];
-        if (!p.square) {
-          const double b = wji * gv[i];
-          const double* dfj = p.df + static_cast<size_t>(j) * nx + p.pf_lo;
-          for (int c = 0; c < W; ++c) af[c] += b * dfj[c];
-        }
-      }
-      for (int c = 0; c < W; ++c) row[p.pg_lo + c] += ag[c];
+      for (int c = 0; c < W; ++c) row[p.pg_lo + c] += lg[c];
       if (!p.square)
-        for (int c = 0; c < W; ++c) row[p.pf_lo + c] += af[c];
-    } else {
-      double* rg = row + p.pg_lo;
-      double* rf = row + p.pf_lo;
-      for (int j = j0; j <= j1; ++j) {
-        const int i = k - j;
-        const double wji = p.w[static_cast<size_t>(i) * (m + 1) + j];
-        const double* dgi = p.dg + static_cast<size_t>(i) * nx + p.pg_lo;
-        const double a = (p.square ? 2.0 : 1.0) * wji * fv[j];
-        for (int c = 0; c < gw; ++c) rg[c] += a * dgi[c];
-        if (!p.square) {
-          const double b = wji * gv[i];
-          const double* dfj = p.df + static_cast<size_t>(j) * nx + p.pf_lo;
-          for (int c = 0; c < fw; ++c) rf[c] += b * dfj[c];
-        }
-      }
+        for (int c = 0; c < W; ++c) row[p.pf_lo + c] += lf[c];
     }
   }
 }
@@ -513,31 +501,9 @@ VIGIL_KERNEL void hessian_kernel(const ProductView& p, const double* __restrict 
   }
 }
 
-/// Rows r = Σ_e c_e P_e (+ constant) of values and Jacobian (column-major, stride) from the
-/// stacked product coefficients pv and gradients pj (CSR entries: start, index, coef).
-VIGIL_KERNEL void assemble_kernel(int rows, int nx, const int* __restrict start,
-                                  const int* __restrict index, const double* __restrict coef,
-                                  const int* __restrict lo, const int* __restrict hi,
-                                  const double* __restrict constant, const double* __restrict pv,
-                                  const double* __restrict pj, double* __restrict acc,
-                                  double* __restrict values, double* __restrict out,
-                                  Eigen::Index stride) {
-  for (int r = 0; r < rows; ++r) {
-    double v = constant[r];
-    for (int c = 0; c < nx; ++c) acc[c] = 0.0;
-    for (int e = start[r]; e < start[r + 1]; ++e) {
-      const int k = index[e];
-      const double ce = coef[e];
-      v += ce * pv[k];
-      const double* src = pj + static_cast<size_t>(k) * nx;
-      for (int c = lo[k]; c < hi[k]; ++c) acc[c] += ce * src[c];
-    }
-    values[r] = v;
-    for (int c = 0; c < nx; ++c) out[r + c * stride] = acc[c];
-  }
-}
-
-/// Like assemble_kernel, into the transposed Jacobian (column r at out + r·ld, contiguous).
+/// Rows r = Σ_e c_e P_e (+ constant) of the values and of the transposed Jacobian (column r at
+/// out + r·ld, contiguous) from the stacked product coefficients pv and gradients pj (CSR
+/// entries: start, index, coef; lo/hi the columns each coefficient's gradient can touch).
 VIGIL_KERNEL void assemble_t_kernel(int rows, int nx, const int* __restrict start,
                                     const int* __restrict index, const double* __restrict coef,
                                     const int* __restrict lo, const int* __restrict hi,
@@ -582,6 +548,25 @@ void run_hessian(const std::vector<ProductView>& views, const int* offsets, cons
   }
 }
 
+/// Calls f(std::integral_constant<int, W>) for the family's kernel width (0: run time).
+template <class F>
+void with_width(int width, F&& f) {
+  switch (width) {
+    case 4:
+      return f(std::integral_constant<int, 4>{});
+    case 6:
+      return f(std::integral_constant<int, 6>{});
+    case 8:
+      return f(std::integral_constant<int, 8>{});
+    case 12:
+      return f(std::integral_constant<int, 12>{});
+    case 16:
+      return f(std::integral_constant<int, 16>{});
+    default:
+      return f(std::integral_constant<int, 0>{});
+  }
+}
+
 }  // namespace
 
 void QuadraticFamily::evaluate_products(const Eigen::Ref<const Vector>& x, bool jacobian) const {
@@ -589,20 +574,9 @@ void QuadraticFamily::evaluate_products(const Eigen::Ref<const Vector>& x, bool 
   const auto* views = &views_;
   const int* off = offsets_.data();
   double *fv = fv_.data(), *gv = gv_.data(), *pv = pv_.data(), *pj = pjac_.data();
-  switch (width_) {
-    case 4:
-      return run_products<4>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
-    case 6:
-      return run_products<6>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
-    case 8:
-      return run_products<8>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
-    case 12:
-      return run_products<12>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
-    case 16:
-      return run_products<16>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
-    default:
-      return run_products<0>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
-  }
+  with_width(width_, [&](auto width) {
+    run_products<decltype(width)::value>(*views, off, x.data(), fv, gv, pv, pj, jacobian);
+  });
 }
 
 void QuadraticFamily::values(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> values) const {
@@ -617,10 +591,9 @@ void QuadraticFamily::values(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vecto
 
 void QuadraticFamily::values_jacobian(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> values,
                                       Eigen::Ref<Matrix> jacobian) const {
-  evaluate_products(x, true);
-  assemble_kernel(size(), nx_, start_.data(), entry_index_.data(), entry_coef_.data(),
-                  range_lo_.data(), range_hi_.data(), constant_.data(), pv_.data(), pjac_.data(),
-                  am_.data(), values.data(), jacobian.data(), jacobian.outerStride());
+  if (!prepared_) prepare();
+  values_jacobian_t(x, values, jt_);
+  jacobian = jt_.transpose();
 }
 
 void QuadraticFamily::values_jacobian_t(const Eigen::Ref<const Vector>& x,
@@ -647,25 +620,9 @@ void QuadraticFamily::add_weighted_hessian(const Eigen::Ref<const Vector>& w,
   const auto* views = &views_;
   const int* off = offsets_.data();
   double *t = m_.data(), *h = hacc_.data();
-  switch (width_) {
-    case 4:
-      run_hessian<4>(*views, off, lam_.data(), t, h);
-      break;
-    case 6:
-      run_hessian<6>(*views, off, lam_.data(), t, h);
-      break;
-    case 8:
-      run_hessian<8>(*views, off, lam_.data(), t, h);
-      break;
-    case 12:
-      run_hessian<12>(*views, off, lam_.data(), t, h);
-      break;
-    case 16:
-      run_hessian<16>(*views, off, lam_.data(), t, h);
-      break;
-    default:
-      run_hessian<0>(*views, off, lam_.data(), t, h);
-  }
+  with_width(width_, [&](auto width) {
+    run_hessian<decltype(width)::value>(*views, off, lam_.data(), t, h);
+  });
   for (int c = 0; c < nx; ++c)
     for (int r = 0; r < nx; ++r) hessian(r, c) += h[r * nx + c] + h[c * nx + r];
 }

@@ -1,17 +1,14 @@
 #include "vigil/problems/state.hpp"
 
 #include <cmath>
-#include <sstream>
+
+#include "vigil/bernstein/curve.hpp"
 
 namespace vigil::problems {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+/// Shortest round-trip text of v, for messages.
+constexpr auto num = &vigil::bernstein::detail::format_number;
 }  // namespace
 
 UavState UavState::from_heading(double time, const Eigen::Vector2d& position, double heading,

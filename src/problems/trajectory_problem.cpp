@@ -3,7 +3,6 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "vigil/bernstein/binomial.hpp"
@@ -15,12 +14,8 @@ namespace bz = vigil::bernstein;
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+/// Shortest round-trip text of v, for messages.
+constexpr auto num = &vigil::bernstein::detail::format_number;
 
 Eigen::Vector2d perp(const Eigen::Vector2d& u) {
   return {-u.y(), u.x()};

@@ -178,7 +178,8 @@ class QuadraticFamily {
   mutable std::vector<detail::ProductView> views_;
   mutable Eigen::VectorXi offsets_, entry_index_;
   mutable Vector entry_coef_;
-  mutable Matrix m_, am_, hacc_;
+  mutable Matrix m_, hacc_;
+  mutable Matrix jt_;  // nx × K: values_jacobian() assembles here, then transposes
   mutable bool prepared_ = false;
   /// Kernel width: every factor's column range fits in this many columns (4, 8 or 16, so that
   /// the inner loops have a compile-time length), or 0 for run-time ranges.
