@@ -34,7 +34,7 @@ build: configure
 	@$(CMAKE) --build $(BUILD_DIR) -j $(JOBS)
 
 demo: build
-	@$(BUILD_DIR)/examples/vigil_example_01_kernel_tour
+	@$(BUILD_DIR)/examples/vigil_example_02_first_handoff_cycle
 
 test: build
 	@$(CTEST) --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
