@@ -29,11 +29,11 @@ vp::UavState end_state(const Curve2d& p) {
 
 void report(const char* what, int uav, const vl::PlanResult& r) {
   const vp::Check* t = r.certificate.tightest();
-  std::printf("UAV %d %-10s %-17s %6.2f ms, %3d iterations; tightest: %s %.4g (limit %.4g) at t = "
-              "%.2f s\n",
-              uav, what, vl::to_string(r.status), r.wall_time * 1e3, r.iterations,
-              t ? vp::to_string(t->kind) : "-", t ? t->worst : 0.0, t ? t->limit : 0.0,
-              t ? t->time : 0.0);
+  std::printf(
+      "UAV %d %-10s %-17s %6.2f ms, %3d iterations; tightest: %s %.4g (limit %.4g) at t = "
+      "%.2f s\n",
+      uav, what, vl::to_string(r.status), r.wall_time * 1e3, r.iterations,
+      t ? vp::to_string(t->kind) : "-", t ? t->worst : 0.0, t ? t->limit : 0.0, t ? t->time : 0.0);
 }
 
 }  // namespace

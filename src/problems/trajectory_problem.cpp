@@ -187,6 +187,16 @@ class ProblemBuilder {
 
   using Families = std::vector<std::pair<ConstraintKind, QuadraticFamily>>;
 
+  /// Scale of a clearance ‖d‖² − r² ≥ 0: 1/(r·max(r, L)) with L = 100 m, so that near its bound
+  /// the constraint changes by ≈ 2/L per metre whatever the radius. The former 1/r² made a 1 m
+  /// separation far steeper than the dynamics constraints; with L = 100 m the flights of the
+  /// random set needed p90/p99 36/99 iterations instead of 45/126 and certified 98.9 % instead
+  /// of 98.5 % (1000 cases; L = 10, 30, 300, 1000 measured too).
+  static double clearance_scale(double r) {
+    constexpr double kLength = 100.0;  // m
+    return 1.0 / (r * std::max(r, kLength));
+  }
+
   /// Adds the families build(a, b) of one piece. A coefficient fixed by the boundary conditions
   /// (independent of x) that is negative makes the problem infeasible; near the fixed ends it is
   /// often only the convex hull's conservatism, so the piece is halved (up to kMaxRefine times)
@@ -277,8 +287,9 @@ class ProblemBuilder {
       const AffinePolynomial dy =
           y - AffinePolynomial::constant(qr.control_points().row(1), p_.nx_, a, b);
       QuadraticFamily d = QuadraticFamily::sum_of_products({{dx, dx}, {dy, dy}});
-      d.add_constant(-r2 * (1.0 + opt_.backoff));
-      d *= 1.0 / r2;
+      d.add_constant(-r2);
+      d *= clearance_scale(radius);
+      d.add_constant(-opt_.backoff);  // the back-off in the scaled units (≈ the solver's)
       return Families{{kind, d}};
     };
     for (const auto& [a, b] : pieces(lo, hi, opt_.clearance_pieces))
@@ -427,7 +438,7 @@ class ProblemBuilder {
       if (clearance) {
         // (‖d‖² − r²)/r² ≥ ((r + margin)² − r²)/r²: the guess stays `margin` beyond the radius.
         const double r = radius, rm = radius + opt_.screening_margin;
-        g->threshold = (rm * rm - r * r) / (r * r);
+        g->threshold = (rm * rm - r * r) * clearance_scale(r);
       } else if (kind == ConstraintKind::kSpeedMin) {
         // (‖ṗ‖² − v_min²)/v_max² ≥ ((1.5 v_min)² − v_min²)/v_max²: the guess flies ≥ 1.5 v_min.
         g->threshold = 1.25 * vmin * vmin / (vmax * vmax);
