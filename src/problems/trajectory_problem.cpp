@@ -414,8 +414,6 @@ class ProblemBuilder {
     }
     if (keep.empty()) return;
     const QuadraticFamily kept = f.select(keep);
-    // One group for the dynamics (and camera) constraints, one per clearance: the no-fly zone
-    // and each other UAV, which screening may leave out.
     // Groups: each clearance (the no-fly zone, each other UAV) and each speed bound on its own,
     // all screenable; the turn-rate pair and the camera together, never screened (they are
     // usually active).
@@ -436,7 +434,8 @@ class ProblemBuilder {
       // Screening thresholds on the scaled coefficients (convex hull, Property A.1).
       const double vmin = limits_.speed_min, vmax = limits_.speed_max;
       if (clearance) {
-        // (‖d‖² − r²)/r² ≥ ((r + margin)² − r²)/r²: the guess stays `margin` beyond the radius.
+        // Every scaled coefficient of ‖d‖² − r² ≥ that of (r + margin)² − r²: the guess stays
+        // `margin` beyond the radius.
         const double r = radius, rm = radius + opt_.screening_margin;
         g->threshold = (rm * rm - r * r) * clearance_scale(r);
       } else if (kind == ConstraintKind::kSpeedMin) {

@@ -52,8 +52,8 @@ struct FormulationOptions {
   int pieces = 4;
   /// Sub-intervals of the clearance constraints (no-fly zone, separation), ≥ 1. Distances to
   /// fast-moving curves are where the hull is most conservative: with 8 instead of 4 the median
-  /// certified separation of a tight constraint falls from 2.8 to 1.6 m (D_s = 1 m), at 25 % more
-  /// solve time (bench/bench_planner.cpp). Default 4.
+  /// certified separation of a tight constraint fell from 2.8 to 1.6 m (D_s = 1 m), at 25 % more
+  /// solve time (bench/bench_planner.cpp, before the clearance rescaling). Default 4.
   int clearance_pieces = 4;
   /// Safety back-off: every bound is tightened by this fraction (≥ 0, < 0.1) of its scale so that
   /// a solution accurate to the solver's constraint tolerance still certifies. Default 1e-6.
@@ -179,7 +179,7 @@ class TrajectoryProblem final : public solver::Problem {
   const QuadraticFamily& constraint_family() const { return constraints_; }
   const std::vector<StartViolation>& start_violations() const { return start_violations_; }
 
-  /// Clearance groups (no-fly zone, other UAVs) currently left out by screening.
+  /// Groups (clearances, speed bounds) currently left out by screening.
   int screened_out() const;
   /// Enables every screened-out group that x violates (some coefficient < 0); returns how many.
   /// The constraint vector then grows (blocks() describes the new layout).
@@ -196,7 +196,7 @@ class TrajectoryProblem final : public solver::Problem {
 
   /// Constraints that are enabled or screened out together.
   struct Group {
-    bool screenable = false;  // a clearance: the no-fly zone or one other UAV
+    bool screenable = false;  // a clearance (no-fly zone, one other UAV) or a speed bound
     ConstraintKind kind = ConstraintKind::kSpeedMin;
     int other = -1;
     double threshold = 0.0;  // screened out when every coefficient at the guess is ≥ this
@@ -230,7 +230,7 @@ class TrajectoryProblem final : public solver::Problem {
 };
 
 /// Solves `problem` from x0 (optionally warm-started), then, while the result violates a
-/// clearance group that screening left out, enables it and solves again from the result.
+/// group that screening left out, enables it and solves again from the result.
 /// Iterations, evaluations and wall time in `result` are summed over the rounds.
 void solve(solver::Solver& solver, TrajectoryProblem& problem, const Eigen::Ref<const Vector>& x0,
            const solver::Multipliers* warm, solver::Result& result);
