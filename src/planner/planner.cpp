@@ -267,15 +267,17 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
   auto consider = [&](Impl::Candidate c) {
     if (!best || badness(c.certificate) < badness(best->certificate)) best = std::move(c);
   };
-  // Attempts: the requested entry angle α from the problem's start guess and then from its
-  // alternative guesses (the same path, time-warped), then α + δ, α − δ, α + 2δ, … from the
-  // start guess.
+  // Attempts: the requested entry angle α from the warm start (if any), the problem's start
+  // guess and its alternative guesses (the same path, time-warped), then α + δ, α − δ, α + 2δ, …
+  // from the start guess.
   std::optional<TrajectoryProblem> problem;
   int angle_index = -1;
+  const int first = warm_start && warm_start->degree() == options_.formulation.degree ? 1 : 0;
   for (int attempt = 0; attempt < options_.max_attempts; ++attempt) {
-    const int variants = problem ? 1 + static_cast<int>(problem->alternative_guesses().size()) : 1;
+    const int variants =
+        first + (problem ? 1 + static_cast<int>(problem->alternative_guesses().size()) : 1);
     const int want_angle = attempt < variants ? 0 : attempt - variants + 1;
-    const int variant = want_angle == 0 ? attempt : 0;
+    const int variant = want_angle == 0 ? attempt - first : 0;  // −1: the warm start
     const int k = (want_angle + 1) / 2;
     const double alpha =
         spec.entry_angle + (want_angle % 2 == 1 ? 1 : -1) * k * options_.retry_angle_step;
@@ -290,10 +292,9 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
       out.message = std::string("start state violates ") + problems::to_string(v.kind) + "; ";
       break;  // no entry angle changes the start
     }
-    Eigen::VectorXd x0 =
-        variant == 0 ? problem->initial_guess() : problem->alternative_guesses()[variant - 1];
-    if (attempt == 0 && warm_start && warm_start->degree() == problem->degree())
-      x0 = problem->decision_from(*warm_start);
+    const Eigen::VectorXd x0 = variant < 0    ? problem->decision_from(*warm_start)
+                               : variant == 0 ? problem->initial_guess()
+                                              : problem->alternative_guesses()[variant - 1];
     Impl::Candidate c = impl_->run(*problem, x0, cspec, attempt, false, alpha, out);
     if (out.solves.back().certified) {
       out.status = PlanStatus::kSuccess;

@@ -139,3 +139,21 @@ TEST(Planner, InvalidInputIsReportedNotThrown) {
   EXPECT_NE(r.message.find("turn_rate_max"), std::string::npos) << r.message;
   EXPECT_FALSE(r.flyable());
 }
+
+TEST(Planner, ReplanningFromTheFlownPlanIsWarmStarted) {
+  // Replanning the same flight from its own plan starts at (nearly) the optimum: the first solve
+  // needs fewer iterations than the cold one and the result is again a certified success.
+  vl::Planner planner;
+  vp::FlightSpec f;
+  f.start = vp::UavState::from_heading(0.0, Eigen::Vector2d(0.0, 25.0), 0.0, 3.0, 0.0);
+  f.tf = 40.0;
+  f.target = target_line({25, 25}, 3.0, 0.0);
+  f.entry_angle = 2.0;
+  const auto cold = planner.plan_flight(f);
+  ASSERT_EQ(cold.status, vl::PlanStatus::kSuccess) << cold.message;
+  const auto warm = planner.plan_flight(f, cold.trajectory);
+  ASSERT_EQ(warm.status, vl::PlanStatus::kSuccess) << warm.message;
+  ASSERT_FALSE(warm.solves.empty());
+  EXPECT_LT(warm.solves.front().iterations, cold.solves.front().iterations);
+  EXPECT_TRUE(warm.certificate.holds);
+}
