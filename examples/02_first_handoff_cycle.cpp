@@ -18,15 +18,6 @@ using vigil::bernstein::Curve2d;
 
 namespace {
 
-vp::UavState end_state(const Curve2d& p) {
-  vp::UavState s;
-  s.time = p.tf();
-  s.position = p(p.tf());
-  s.velocity = p.derivative_at(p.tf(), 1);
-  s.acceleration = p.derivative_at(p.tf(), 2);
-  return s;
-}
-
 void report(const char* what, int uav, const vl::PlanResult& r) {
   const vp::Check* t = r.certificate.tightest();
   std::printf(
@@ -64,7 +55,7 @@ int main() {
   }
   for (int i = 0; i < 3; ++i) {
     vp::MonitoringSpec m;
-    m.start = end_state(flights[i].trajectory);
+    m.start = vp::UavState::on(flights[i].trajectory, flights[i].trajectory.tf());
     m.tf = m.start.time + 10.0;
     m.target = target;
     for (const auto& b : board)

@@ -22,6 +22,15 @@ UavState UavState::from_heading(double time, const Eigen::Vector2d& position, do
   return s;
 }
 
+UavState UavState::on(const bernstein::Curve2d& p, double t) {
+  UavState s;
+  s.time = t;
+  s.position = p(t);
+  s.velocity = p.derivative_at(t, 1);
+  s.acceleration = p.derivative_at(t, 2);
+  return s;
+}
+
 double UavState::heading() const {
   return std::atan2(velocity.y(), velocity.x());
 }

@@ -26,12 +26,18 @@ vb::Curve2d target_line(const Eigen::Vector2d& p, double speed, double heading) 
 }
 
 vp::UavState end_state(const vb::Curve2d& p) {
-  vp::UavState s;
-  s.time = p.tf();
-  s.position = p(p.tf());
-  s.velocity = p.derivative_at(p.tf(), 1);
-  s.acceleration = p.derivative_at(p.tf(), 2);
-  return s;
+  return vp::UavState::on(p, p.tf());
+}
+
+/// A flight from `at` (t = 0, heading 0, 3 m/s, straight) to the circle around `target` at tf.
+vp::FlightSpec flight_from(const Eigen::Vector2d& at, double tf, const vb::Curve2d& target,
+                           double entry_angle) {
+  vp::FlightSpec f;
+  f.start = vp::UavState::from_heading(0.0, at, 0.0, 3.0, 0.0);
+  f.tf = tf;
+  f.target = target;
+  f.entry_angle = entry_angle;
+  return f;
 }
 
 /// One hand-off cycle of the paper's Section 4 with three UAVs; returns the plans in order.
@@ -109,11 +115,7 @@ TEST(Planner, PaperScenario3FirstCycleIsCertified) {
 TEST(Planner, ImpossibleFlightEndsInACertifiedFallbackOrNothingFlyable) {
   // 5 s to reach a circle 100+ m away at ≤ 10 m/s: no flight exists; the fallback is a safe piece.
   vl::Planner planner;
-  vp::FlightSpec f;
-  f.start = vp::UavState::from_heading(0.0, Eigen::Vector2d(0.0, 0.0), 0.0, 3.0, 0.0);
-  f.tf = 5.0;
-  f.target = target_line({200, 0}, 0.0, 0.0);
-  f.entry_angle = kPi;
+  const vp::FlightSpec f = flight_from({0.0, 0.0}, 5.0, target_line({200, 0}, 0.0, 0.0), kPi);
   const auto r = planner.plan_flight(f);
   EXPECT_NE(r.status, vl::PlanStatus::kSuccess);
   if (r.flyable()) {
@@ -144,11 +146,7 @@ TEST(Planner, ReplanningFromTheFlownPlanIsWarmStarted) {
   // Replanning the same flight from its own plan starts at (nearly) the optimum: the first solve
   // needs fewer iterations than the cold one and the result is again a certified success.
   vl::Planner planner;
-  vp::FlightSpec f;
-  f.start = vp::UavState::from_heading(0.0, Eigen::Vector2d(0.0, 25.0), 0.0, 3.0, 0.0);
-  f.tf = 40.0;
-  f.target = target_line({25, 25}, 3.0, 0.0);
-  f.entry_angle = 2.0;
+  const vp::FlightSpec f = flight_from({0.0, 25.0}, 40.0, target_line({25, 25}, 3.0, 0.0), 2.0);
   const auto cold = planner.plan_flight(f);
   ASSERT_EQ(cold.status, vl::PlanStatus::kSuccess) << cold.message;
   const auto warm = planner.plan_flight(f, cold.trajectory);

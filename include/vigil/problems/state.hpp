@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "vigil/bernstein/curve.hpp"
+
 namespace vigil::problems {
 
 /// Kinematic state of a UAV at one instant (ideal tracking, Remark 2.1: the state is that of the
@@ -20,6 +22,9 @@ struct UavState {
   /// (rad/s), with zero tangential acceleration: a = ω v (−sin ψ, cos ψ).
   static UavState from_heading(double time, const Eigen::Vector2d& position, double heading,
                                double speed, double turn_rate);
+  /// The state of a UAV flying the trajectory p at time t (its position, velocity and
+  /// acceleration there): where a replan or the next piece starts, C².
+  static UavState on(const bernstein::Curve2d& p, double t);
 
   double speed() const { return velocity.norm(); }
   double heading() const;    ///< rad, ∠ṗ
