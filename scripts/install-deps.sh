@@ -13,6 +13,9 @@ packages=(
   libgtest-dev      # tests
   libgmock-dev
   libbenchmark-dev  # bench/
+  libyaml-cpp-dev   # scenario files (src/io)
+  nlohmann-json3-dev  # mission.json (src/io)
+  libcli11-dev      # the command-line tool (apps/vigil)
   clang-format      # formatting check
 )
 

@@ -1,0 +1,69 @@
+#pragma once
+/// \file
+/// A monitoring mission as plain values: the fleet, the schedule parameters, the target and how
+/// it is measured and predicted, and the planner's options. The YAML scenario file (src/io) maps
+/// onto this struct key for key; validate() names problems by those keys, so that a message reads
+/// the same whether the scenario came from a file or from C++.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vigil/planner/planner.hpp"
+#include "vigil/problems/state.hpp"
+#include "vigil/target/target.hpp"
+
+namespace vigil::mission {
+
+/// A UAV's state at t = 0 (Eq. 6): position m, heading rad, speed m/s, turn rate rad/s.
+struct UavInitial {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double heading = 0.0;
+  double speed = 3.0;
+  double turn_rate = 0.0;
+};
+
+/// The hand-off schedule and the monitoring geometry (Sects. 2, 3.1).
+struct MonitoringOptions {
+  double first_start = 30.0;       ///< t_1, s (> 0): UAV 1's first monitoring window starts here
+  double window = 10.0;            ///< T_Δ, s (> 0)
+  double outer_radius = 75.0;      ///< R_O, m (> no_fly_radius)
+  double no_fly_radius = 5.0;      ///< R_T, m (≥ 0)
+  double monitoring_speed = 3.0;   ///< v_m, m/s, in [speed_min, speed_max]
+  double replan_threshold = 5.0;   ///< ε, m (> 0)
+  /// A piece is not replanned when less than this is left of it, s (≥ 0): the replan could not
+  /// change much and a very short polynomial is badly conditioned. Default 2 s.
+  double min_replan_horizon = 2.0;
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  std::uint64_t seed = 1;
+  double duration = 120.0;  ///< T, s (> first_start)
+  std::vector<UavInitial> uavs;  ///< m ≥ 2 UAVs; UAV i (0-based) monitors slot i, i + m, …
+  problems::Limits limits;
+  double camera_half_angle = 0.17453292519943295;  ///< β, rad, in (0, π/2)
+  MonitoringOptions monitoring;
+  target::MotionOptions target;
+  target::MeasurementOptions measurement;
+  target::PredictionOptions prediction;
+  planner::PlannerOptions planner;
+  /// Step of the sampled mission metrics (view fraction, line-of-sight error), s (> 0). The
+  /// safety metrics are certified, not sampled. Default 0.01 s.
+  double metrics_sample_period = 0.01;
+
+  /// Empty when the scenario can be run; otherwise a message naming the key (as in the YAML
+  /// file, e.g. "uav.limits.speed_min"), its value and what is allowed. Includes the schedule
+  /// check (mission::check_schedule).
+  std::optional<std::string> validate() const;
+};
+
+/// The scenario of the paper's Section 4 (three UAVs at (0, 0), (0, 25), (0, 50) heading 0 at
+/// 3 m/s; target at (25, 25); t_1 = 30 s, T_Δ = 10 s, R_O = 75 m, D_s = 1 m, v ∈ [1, 10] m/s,
+/// ω_max = 0.6 rad/s, ε = 5 m, R_T = 5 m, β = 10°, 120 s). `number` 1: static target; 2: moves
+/// at 3 m/s from t = 1 s; 3: also turns to heading π/4 at t = 1 s.
+Scenario paper_scenario(int number);
+
+}  // namespace vigil::mission
