@@ -22,6 +22,10 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Optional solver back ends: compiled only where their library is found.
 find_package(NLopt 2.7 QUIET CONFIG)
+# File formats (src/io): scenario files in YAML, mission.json; the command-line parser of the tool.
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(nlohmann_json 3.11 REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
 
 # Flags shared by every target built here (not exported to consumers).
 add_library(vigil_build_flags INTERFACE)
@@ -45,6 +49,10 @@ target_include_directories(vigil PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(vigil PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:vigil_build_flags>)
+# yaml-cpp is a compiled library: a consumer of the static vigil links it too (vigilConfig.cmake
+# finds it). nlohmann_json is header-only and used only inside src/io, so it stays a build-time
+# dependency.
+target_link_libraries(vigil PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_features(vigil PUBLIC cxx_std_20)
 if(NLopt_FOUND)
   file(GLOB VIGIL_NLOPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/backends/nlopt/*.cpp)
@@ -57,7 +65,7 @@ set_target_properties(vigil PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PR
 # ---- the command-line tool ---------------------------------------------------------------------
 add_executable(vigil_cli apps/vigil/main.cpp)
 set_target_properties(vigil_cli PROPERTIES OUTPUT_NAME vigil)
-target_link_libraries(vigil_cli PRIVATE vigil::vigil vigil_build_flags)
+target_link_libraries(vigil_cli PRIVATE vigil::vigil CLI11::CLI11 vigil_build_flags)
 
 # ---- install and export ------------------------------------------------------------------------
 install(TARGETS vigil vigil_cli EXPORT vigilTargets
