@@ -1,10 +1,11 @@
 # vigil — the user's entry point over CMake.
-#   make demo    install what is missing, build (Release), run the main job on a default scenario
+#   make demo    install what is missing, build (Release), run the paper's Scenario 2 into DEMO_OUT
 #   make test    install what is missing, build, run every test
 #   make asan    the same tests in an AddressSanitizer + UndefinedBehaviorSanitizer build
 #   make bench   build and run the benchmarks in bench/
 #   make format  clang-format the sources in place; make format-check only checks
-# Variables: BUILD_DIR (build), WERROR=ON (warnings are errors), JOBS (parallel build jobs).
+# Variables: BUILD_DIR (build), WERROR=ON (warnings are errors), JOBS (parallel build jobs),
+# DEMO_OUT (out/demo: where make demo writes mission.json and samples.csv).
 
 BUILD_DIR ?= build
 ASAN_DIR ?= build-asan
@@ -34,7 +35,7 @@ build: configure
 	@$(CMAKE) --build $(BUILD_DIR) -j $(JOBS)
 
 demo: build
-	@$(BUILD_DIR)/examples/vigil_example_02_first_handoff_cycle
+	@$(BUILD_DIR)/vigil run examples/scenarios/scenario2.yaml --out $(DEMO_OUT)
 
 test: build
 	@$(CTEST) --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)

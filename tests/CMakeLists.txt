@@ -24,3 +24,75 @@ add_test(NAME install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)
 endif()
+
+# ---- the command-line tool ---------------------------------------------------------------------
+# Each test runs the built `vigil` once through tests/cli/run_cli.cmake (see its header for the
+# variables). Bad input must exit 2, name the key on stderr and leave --out uncreated.
+set(VIGIL_CLI_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli.cmake)
+set(VIGIL_SCENARIO2 ${PROJECT_SOURCE_DIR}/examples/scenarios/scenario2.yaml)
+
+function(vigil_cli_test name)
+  add_test(NAME cli_${name}
+    COMMAND ${CMAKE_COMMAND} -DVIGIL=$<TARGET_FILE:vigil_cli>
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/${name} ${ARGN} -P ${VIGIL_CLI_SCRIPT})
+  set_tests_properties(cli_${name} PROPERTIES LABELS cli TIMEOUT 120)
+endfunction()
+
+# scenario2.yaml with the given edits (-DEDITn_FROM=…, -DEDITn_TO=…) must be refused.
+function(vigil_cli_bad_scenario name expect_stderr)
+  vigil_cli_test(${name} -DSCENARIO_BASE=${VIGIL_SCENARIO2} "-DARGS=run|scenario.yaml|--out|out"
+    -DEXPECT_RC=2 "-DEXPECT_STDERR=scenario.yaml|${expect_stderr}" -DABSENT=out ${ARGN})
+endfunction()
+
+vigil_cli_bad_scenario(bad_unknown_key "uav.limits.speed_mx|did you mean 'speed_max'"
+  "-DEDIT1_FROM=speed_max: 10" "-DEDIT1_TO=speed_mx: 10")
+vigil_cli_bad_scenario(bad_missing_key "duration|missing"
+  "-DEDIT1_FROM=duration: 120" "-DEDIT1_TO=# no duration")
+vigil_cli_bad_scenario(bad_wrong_type "uav.limits.speed_max: expected a number, got 'fast'"
+  "-DEDIT1_FROM=speed_max: 10" "-DEDIT1_TO=speed_max: fast")
+vigil_cli_bad_scenario(bad_nan "duration|'.nan'"
+  "-DEDIT1_FROM=duration: 120" "-DEDIT1_TO=duration: .nan")
+vigil_cli_bad_scenario(bad_position_length "uav.initial[1].position|[x, y]"
+  "-DEDIT1_FROM=[0, 25]" "-DEDIT1_TO=[0, 25, 1]")
+vigil_cli_bad_scenario(bad_yaml_syntax "YAML syntax error"
+  "-DEDIT1_FROM=commands:" "-DEDIT1_TO=commands: [")
+vigil_cli_bad_scenario(bad_speed_range "uav.limits.speed_m|12"
+  "-DEDIT1_FROM=speed_min: 1" "-DEDIT1_TO=speed_min: 12")
+vigil_cli_bad_scenario(bad_negative_radius "monitoring.no_fly_radius|-5"
+  "-DEDIT1_FROM=no_fly_radius: 5" "-DEDIT1_TO=no_fly_radius: -5")
+vigil_cli_bad_scenario(bad_unreachable_schedule "first_start"
+  "-DEDIT1_FROM=first_start: 30" "-DEDIT1_TO=first_start: 1"
+  "-DEDIT2_FROM=[0, 0]" "-DEDIT2_TO=[-300, 0]"
+  "-DEDIT3_FROM=[0, 25]" "-DEDIT3_TO=[-300, 25]"
+  "-DEDIT4_FROM=[0, 50]" "-DEDIT4_TO=[-300, 50]")
+vigil_cli_test(bad_unreadable_file "-DARGS=run|missing.yaml|--out|out" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=missing.yaml|cannot read" -DABSENT=out)
+vigil_cli_test(bad_out_is_a_file -DSCENARIO_BASE=${VIGIL_SCENARIO2}
+  "-DARGS=run|scenario.yaml|--out|scenario.yaml/out" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=--out|not a directory" -DABSENT=scenario.yaml/out)
+vigil_cli_test(bad_missing_out "-DARGS=run|scenario.yaml" -DEXPECT_RC=2 "-DEXPECT_STDERR=--out")
+vigil_cli_test(bad_check_not_json -DSCENARIO_BASE=${VIGIL_SCENARIO2} "-DARGS=check|scenario.yaml"
+  -DEXPECT_RC=2 "-DEXPECT_STDERR=scenario.yaml: not valid JSON")
+vigil_cli_test(bad_check_missing "-DARGS=check|none/mission.json" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=none/mission.json")
+
+vigil_cli_test(help "-DARGS=--help" -DEXPECT_RC=0 "-DEXPECT_STDOUT=run|check|--version|Exit codes")
+vigil_cli_test(run_help "-DARGS=run|--help" -DEXPECT_RC=0
+  "-DEXPECT_STDOUT=SCENARIO.yaml|--out|--quiet|--reproducible")
+vigil_cli_test(check_help "-DARGS=check|--help" -DEXPECT_RC=0 "-DEXPECT_STDOUT=mission.json")
+vigil_cli_test(version "-DARGS=--version" -DEXPECT_RC=0 "-DEXPECT_STDOUT=vigil 0.1.0")
+
+# The paper's Scenario 2 end to end: run, then check what it wrote.
+vigil_cli_test(run_scenario2 "-DARGS=run|${VIGIL_SCENARIO2}|--out|out" -DEXPECT_RC=0
+  "-DEXPECT_STDOUT=coverage|min separation" "-DPRESENT=out/mission.json|out/samples.csv")
+set_tests_properties(cli_run_scenario2 PROPERTIES FIXTURES_SETUP vigil_scenario2_run TIMEOUT 600)
+vigil_cli_test(check_scenario2
+  "-DARGS=check|${CMAKE_CURRENT_BINARY_DIR}/cli/run_scenario2/out/mission.json" -DEXPECT_RC=0
+  "-DEXPECT_STDOUT=pieces checked|holds")
+set_tests_properties(cli_check_scenario2 PROPERTIES FIXTURES_REQUIRED vigil_scenario2_run
+  TIMEOUT 600)
+add_test(NAME cli_reproducible
+  COMMAND ${CMAKE_COMMAND} -DVIGIL=$<TARGET_FILE:vigil_cli>
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible -DSCENARIO=${VIGIL_SCENARIO2}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproducible.cmake)
+set_tests_properties(cli_reproducible PROPERTIES LABELS cli TIMEOUT 1200)
