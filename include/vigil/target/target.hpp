@@ -76,23 +76,40 @@ class TargetMotion {
   /// Resolves the commands (sorted by time; equal times applied in input order) and, when
   /// enabled, draws the random manoeuvres on [random.start, duration] from `Rng(seed,
   /// streams::kTargetManoeuvres)`. Throws std::invalid_argument with validate()'s message.
+  ///
+  /// Random manoeuvres fall at random.start + E1, + E1 + E2, … (E_k exponential with mean
+  /// `mean_interval`) while < duration; each one draws, in this order, its interval, a uniform
+  /// for the stop decision, a speed and a turn rate (always all four, so a seed gives the same
+  /// times whatever the probabilities). At equal times explicit commands are applied first.
+  /// Commands after `duration` are ignored. duration (s) must be finite and ≥ 0.
   TargetMotion(const MotionOptions& options, double duration, std::uint64_t seed);
 
-  /// The exact state at t ≥ 0 (a heading command at exactly t is already applied).
+  /// The exact state at t ≥ 0 (a heading command at exactly t is already applied). Beyond
+  /// `duration` the last segment is propagated. Throws std::invalid_argument for t < 0 or not
+  /// finite.
   TargetState at(double t) const;
 
-  /// One stretch of constant speed and turn rate, [start.time, end_time).
+  /// One stretch of constant speed and turn rate, [start.time, end_time). Heading is not wrapped.
   struct Segment {
     TargetState start;
     double end_time = 0.0;
   };
-  /// The segments covering [0, duration] (the last one ends at `duration`).
+  /// The segments covering [0, duration] (the last one ends at `duration`; it has zero length
+  /// when an event falls exactly at `duration`).
   const std::vector<Segment>& segments() const { return segments_; }
 
   /// A polynomial stand-in for the truth on [a, b] ⊂ [0, duration]: consecutive Bernstein pieces
   /// (one or more per segment) whose distance to the true position is at most `error_bound` for
   /// every instant (a certified interpolation-error bound, not a sampled one). Used to certify
   /// distances to the true target.
+  ///
+  /// Straight (or standing) stretches are one exact degree-1 piece (bound 0). Arcs are split into
+  /// pieces turning by at most 0.5 rad and interpolated at Chebyshev nodes, the degree (≤ 16)
+  /// raised until the bound — the analytic interpolation error plus the Lebesgue-constant bound
+  /// of the fit's rounding — is ≤ `tolerance` (m, > 0); pieces are halved if 16 is not enough.
+  /// A bound above `tolerance` is only returned when the tolerance is below what double
+  /// precision can certify. b may exceed `duration` (the last segment is extended, as in at()).
+  /// Throws std::invalid_argument unless 0 ≤ a < b are finite and tolerance > 0.
   struct Piece {
     Curve2d curve;
     double error_bound = 0.0;  ///< m
@@ -128,7 +145,10 @@ struct Measurement {
 };
 
 /// Every measurement taken at k·period ≤ duration (k = 0, 1, …), in order, noise drawn from
-/// `Rng(seed, streams::kMeasurementNoise)` in that order.
+/// `Rng(seed, streams::kMeasurementNoise)` in that order: five standard normals per measurement
+/// (x, y, heading, speed, turn rate), always, whichever noises are zero. The comparison
+/// k·period ≤ duration allows 1e-9·period of rounding (100 · 0.1 ≤ 10).
+/// `available` = time + latency.
 std::vector<Measurement> measure(const TargetMotion& motion, const MeasurementOptions& options,
                                  double duration, std::uint64_t seed);
 
@@ -137,7 +157,7 @@ struct Spread {
   enum class Kind {
     kPoint,     ///< the measured value (a point mass; `width` unused)
     kGaussian,  ///< normal with standard deviation `width` (speed: truncated to ≥ 0)
-    kUniform,   ///< uniform on measured ± `width`
+    kUniform,   ///< uniform on measured ± `width` (speed: on [max(0, v − width), v + width])
   };
   Kind kind = Kind::kPoint;
   double width = 0.0;  ///< m/s or rad, ≥ 0 (> 0 for kGaussian and kUniform)
@@ -165,15 +185,26 @@ struct PredictionOptions {
 };
 
 /// E[p_T(t0, t)] (Eq. 1) from measurement `m` (t0 = m.state.time), at t ≥ t0: the closed form where
-/// one exists, quadrature otherwise.
+/// one exists, quadrature otherwise. For every density E[p_T] = p0 + M ∫_0^τ e^{iωs} ds (complex
+/// notation) with M = E[θ1 e^{iθ2}]: for independent speed and heading M = E[θ1] κ e^{iψ}
+/// (κ = 1, exp(−σ²/2) or sin(w)/w); for the correlated Gaussian the heading integral is done in
+/// closed form in whitened coordinates and the speed one by `quadrature_nodes`-point
+/// Gauss–Legendre. Throws std::invalid_argument for invalid options, a non-finite measurement or
+/// negative measured speed, or t < t0.
 Eigen::Vector2d expected_position(const Measurement& m, double t, const PredictionOptions& options);
 /// The same expectation by tensor Gauss–Legendre quadrature of Eq. 1, whatever the density (for
-/// tests of the closed forms, and the correlated case).
+/// tests of the closed forms, and the correlated case): `nodes` ∈ [1, 1024] per dimension over
+/// the support (Gaussian: ±8σ, speed cut at 0, density renormalised over the domain; the
+/// correlated Gaussian in whitened coordinates; a point mass is one node).
 Eigen::Vector2d expected_position_by_quadrature(const Measurement& m, double t,
                                                 const PredictionOptions& options, int nodes);
 
 /// The expected position over [a, b] (m.state.time ≤ a < b) as a Bernstein polynomial, with a
-/// certified bound on ‖curve(t) − E[p_T(t0, t)]‖ for every t ∈ [a, b].
+/// certified bound on ‖curve(t) − E[p_T(t0, t)]‖ for every t ∈ [a, b]. Without turning (ω = 0
+/// or !use_turn_rate) E is affine for every density: degree 1, bound 0. Otherwise Chebyshev
+/// interpolation with |d^k E/dt^k| ≤ |M| |ω|^{k−1}, the degree raised up to max_degree until the
+/// bound is ≤ tolerance; if it cannot be reached, the curve with the smallest bound and that
+/// (larger) bound. Throws std::invalid_argument for bad options, measurement or interval.
 struct Prediction {
   Curve2d curve;
   double error_bound = 0.0;  ///< m
