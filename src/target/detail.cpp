@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -60,40 +61,44 @@ GaussLegendre compute_gauss_legendre(int n) {
 
 using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
 
-/// Chebyshev nodes on [0, 1] and the inverse of the Bernstein collocation matrix at them, for each
-/// degree 0…kMaxFitDegree, in long double: the inverse has entries of size ~2^d, so the product
-/// with the values is formed in extended precision (the control points lose ~2^d·u_ld instead
-/// of ~2^d·u; measured ~1000 times less rounding at d = 30 on x86-64).
-struct FitTable {
-  std::vector<std::vector<double>> nodes;
-  std::vector<MatrixXld> inverse;
+/// Chebyshev nodes on [0, 1] and the inverse of the Bernstein collocation matrix at them for one
+/// degree, in long double: the inverse has entries of size ~2^d, so the product with the values
+/// is formed in extended precision (the control points lose ~2^d·u_ld instead of ~2^d·u; measured
+/// ~1000 times less rounding at d = 30 on x86-64).
+struct FitEntry {
+  std::vector<double> nodes;
+  MatrixXld inverse;
 };
 
-const FitTable& fit_table() {
-  static const FitTable table = [] {
-    FitTable t;
-    for (int d = 0; d <= kMaxFitDegree; ++d) {
-      std::vector<double> s(d + 1);
-      for (int i = 0; i <= d; ++i) {
-        const double a = std::sin((2.0 * i + 1.0) * kPi / (4.0 * (d + 1)));
-        s[i] = a * a;  // (1 − cos((2i+1)π/(2(d+1))))/2 without cancellation near 0
-      }
-      MatrixXld b(d + 1, d + 1);
-      for (int i = 0; i <= d; ++i) {
-        const long double si = s[i];
-        long double binom = 1.0L;
-        for (int k = 0; k <= d; ++k) {
-          b(i, k) = binom * std::pow(si, static_cast<long double>(k)) *
-                    std::pow(1.0L - si, static_cast<long double>(d - k));
-          binom = binom * (d - k) / (k + 1);
-        }
-      }
-      t.nodes.push_back(std::move(s));
-      t.inverse.push_back(Eigen::FullPivLU<MatrixXld>(b).inverse());
+FitEntry compute_fit_entry(int d) {
+  FitEntry e;
+  e.nodes.resize(d + 1);
+  for (int i = 0; i <= d; ++i) {
+    const double a = std::sin((2.0 * i + 1.0) * kPi / (4.0 * (d + 1)));
+    e.nodes[i] = a * a;  // (1 − cos((2i+1)π/(2(d+1))))/2 without cancellation near 0
+  }
+  MatrixXld b(d + 1, d + 1);
+  for (int i = 0; i <= d; ++i) {
+    const long double s = e.nodes[i], u = 1.0L - s;
+    // b_{k,d}(s) = C(d,k) s^k u^{d−k} by products (no pow).
+    std::vector<long double> sp(d + 1, 1.0L), up(d + 1, 1.0L);
+    for (int k = 1; k <= d; ++k) sp[k] = sp[k - 1] * s, up[k] = up[k - 1] * u;
+    long double binom = 1.0L;
+    for (int k = 0; k <= d; ++k) {
+      b(i, k) = binom * sp[k] * up[d - k];
+      binom = binom * (d - k) / (k + 1);
     }
-    return t;
-  }();
-  return table;
+  }
+  e.inverse = Eigen::FullPivLU<MatrixXld>(b).inverse();
+  return e;
+}
+
+/// The entry of degree d, computed on first use (thread-safe).
+const FitEntry& fit_entry(int d) {
+  static std::array<std::once_flag, kMaxFitDegree + 1> once;
+  static std::array<FitEntry, kMaxFitDegree + 1> entries;
+  std::call_once(once[d], [d] { entries[d] = compute_fit_entry(d); });
+  return entries[d];
 }
 
 }  // namespace
@@ -137,14 +142,14 @@ BernsteinFit chebyshev_fit(const std::function<Eigen::Vector2d(double)>& f, int 
     throw std::invalid_argument("chebyshev_fit: degree " + std::to_string(degree) +
                                 " must lie in [0, " + std::to_string(kMaxFitDegree) + "]");
   }
-  const FitTable& table = fit_table();
-  const std::vector<double>& s = table.nodes[degree];
+  const FitEntry& entry = fit_entry(degree);
+  const std::vector<double>& s = entry.nodes;
   const int m = degree + 1;
   Eigen::Matrix<double, Eigen::Dynamic, 2> values(m, 2);
   for (int i = 0; i < m; ++i) values.row(i) = f(s[i]).transpose();
   BernsteinFit fit;
   const Eigen::Matrix<long double, Eigen::Dynamic, 2> cp =
-      table.inverse[degree] * values.cast<long double>();
+      entry.inverse * values.cast<long double>();
   fit.control_points = cp.transpose().cast<double>();
   // p̃ − p is a degree-d polynomial whose values at the nodes are the residuals r_i, so
   // ‖p̃ − p‖ ≤ Λ_d max ‖r_i‖ with the Lebesgue constant Λ_d ≤ (2/π) ln(d+1) + 1 of the Chebyshev
@@ -160,6 +165,10 @@ BernsteinFit chebyshev_fit(const std::function<Eigen::Vector2d(double)>& f, int 
   const double u = std::numeric_limits<double>::epsilon();
   fit.rounding_bound = lebesgue * (residual + 4.0 * m * u * scale);
   return fit;
+}
+
+double translation_rounding(const Eigen::Matrix2Xd& control_points) {
+  return std::numeric_limits<double>::epsilon() * control_points.colwise().norm().maxCoeff();
 }
 
 CertifiedFit certified_fit(const std::function<Eigen::Vector2d(double)>& f,

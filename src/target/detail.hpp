@@ -57,6 +57,10 @@ struct BernsteinFit {
 };
 BernsteinFit chebyshev_fit(const std::function<Eigen::Vector2d(double)>& f, int degree);
 
+/// Bound on how far translating control points (adding a start position, then rounding) moves
+/// the polynomial: u · max ‖c_k‖ for the stored (translated) points c_k.
+double translation_rounding(const Eigen::Matrix2Xd& control_points);
+
 /// Chebyshev fits of f of degree first, first+1, … last until the certified bound
 /// analytic(d) + rounding_bound is ≤ tolerance, stopping early once the rounding alone exceeds
 /// the best bound found (higher degrees are worse conditioned). Returns the fit with the smallest

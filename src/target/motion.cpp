@@ -70,7 +70,8 @@ void append_arc(const TargetState& start, double r, double tolerance, int depth,
   const detail::CertifiedFit fit =
       detail::certified_fit(displacement, analytic, d, kMaxPieceDegree, tolerance);
   Curve2d::ControlPoints cp = fit.control_points.colwise() + start.position;
-  out.push_back({Curve2d(std::move(cp), l, r), fit.bound});
+  const double bound = fit.bound + detail::translation_rounding(cp);
+  out.push_back({Curve2d(std::move(cp), l, r), bound});
 }
 
 /// Appends the pieces of [lo, hi] within the segment that starts at `start`.

@@ -329,7 +329,8 @@ Prediction predict(const Measurement& m, double a, double b, const PredictionOpt
   const detail::CertifiedFit fit =
       detail::certified_fit(g, analytic, first, last, options.tolerance);
   Curve2d::ControlPoints cp = fit.control_points.colwise() + p0;
-  return {Curve2d(std::move(cp), a, b), fit.bound};
+  const double bound = fit.bound + detail::translation_rounding(cp);
+  return {Curve2d(std::move(cp), a, b), bound};
 }
 
 }  // namespace vigil::target

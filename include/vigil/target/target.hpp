@@ -109,6 +109,8 @@ class TargetMotion {
   /// of the fit's rounding — is ≤ `tolerance` (m, > 0); pieces are halved if 16 is not enough.
   /// A bound above `tolerance` is only returned when the tolerance is below what double
   /// precision can certify. b may exceed `duration` (the last segment is extended, as in at()).
+  /// The bound is for the stored polynomial against the exact truth (it covers the fit's and the
+  /// control points' rounding); evaluating either in double adds ~degree·u·|position|.
   /// Throws std::invalid_argument unless 0 ≤ a < b are finite and tolerance > 0.
   struct Piece {
     Curve2d curve;
