@@ -142,7 +142,10 @@ class Reader {
            std::to_string(mark.column + 1) + ": ";
   }
 
+  /// Remembers where a value is, for validate()'s messages. Only values (scalars, points): a
+  /// section's name ("target") is too likely to appear in a message as a plain word.
   void remember(const std::string& path, const YAML::Node& node) {
+    if (node.IsMap() || (node.IsSequence() && node.size() > 0 && !node[0].IsScalar())) return;
     marks_.emplace(source_.prefix + path, node.Mark());
   }
 
@@ -189,7 +192,7 @@ class Reader {
     double v = 0.0;
     const auto res = std::from_chars(text.data(), text.data() + text.size(), v);
     if (res.ec == std::errc::result_out_of_range)
-      fail(&node, path, "expected a finite number, got '" + s + "' (out of range)");
+      fail(&node, path, "expected a finite number, got '" + s + "' (beyond the range of a double)");
     if (text.empty() || res.ec != std::errc() || res.ptr != text.data() + text.size())
       fail(&node, path, "expected a number, got " + describe(node));
     if (!std::isfinite(v)) fail(&node, path, "expected a finite number, got '" + s + "'");
