@@ -19,9 +19,10 @@ constexpr auto num = &vigil::bernstein::detail::format_number;
 constexpr double kMaxPieceTurn = 0.5;
 /// Largest degree of one arc piece before it is split further.
 constexpr int kMaxPieceDegree = 16;
-/// Halvings of an arc piece beyond which the bound is reported as it is (only reached when the
-/// tolerance is below what double precision can certify).
-constexpr int kMaxSplitDepth = 20;
+/// Halvings of an arc piece beyond which the bound is reported as it is. A 0.5 rad piece at
+/// degree 16 already has a bound of ~5e-30·v·h, far below double precision, so halving only
+/// happens for tolerances no computation can meet; the cap keeps the piece count sane.
+constexpr int kMaxSplitDepth = 4;
 /// Guards against run-away loops from extreme (valid but absurd) inputs.
 constexpr long kMaxManoeuvres = 1'000'000;
 constexpr double kMaxArcPieces = 1e7;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../../src/target/detail.hpp"  // internal helpers: quadrature rule and Bernstein fit
 #include "vigil/target/target.hpp"
 
 namespace vt = vigil::target;
@@ -103,6 +104,42 @@ std::string message_of(const std::optional<std::string>& why) {
 }
 
 }  // namespace
+
+// ---- internal helpers --------------------------------------------------------------------------
+
+TEST(TargetDetail, GaussLegendreIsExactToDegreeTwoNMinusOne) {
+  for (int n : {1, 2, 3, 7, 32, 256}) {
+    const auto& rule = vigil::target::detail::gauss_legendre(n);
+    for (int k : {0, 2 * n - 2, 2 * n - 1}) {
+      double sum = 0.0;
+      for (int i = 0; i < n; ++i) sum += rule.weights[i] * std::pow(rule.nodes[i], k);
+      EXPECT_NEAR(sum, k % 2 == 0 ? 2.0 / (k + 1) : 0.0, 1e-14) << "n = " << n << ", degree " << k;
+    }
+    for (int i = 0; i + 1 < n; ++i) EXPECT_LT(rule.nodes[i], rule.nodes[i + 1]);
+  }
+}
+
+TEST(TargetDetail, ChebyshevFitReproducesPolynomialsAndIsStableForSmallTurns) {
+  namespace vd = vigil::target::detail;
+  // A cubic in Bernstein form with known control points comes back exactly (up to rounding).
+  Eigen::Matrix2Xd c(2, 4);
+  c << 1.0, -2.0, 0.5, 3.0, 0.0, 4.0, -1.0, 2.0;
+  const vigil::bernstein::Curve2d cubic(c, 0.0, 1.0);
+  for (int d : {3, 8, 16}) {
+    const vd::BernsteinFit fit = vd::chebyshev_fit([&](double s) { return cubic(s); }, d);
+    const vigil::bernstein::Curve2d back(fit.control_points, 0.0, 1.0);
+    EXPECT_LE((back.elevate_to(16).control_points() - cubic.elevate_to(16).control_points())
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-12)
+        << "degree " << d;
+    EXPECT_LT(fit.rounding_bound, 1e-12);
+  }
+  // The arc factor is continuous through its series switch and at 0.
+  EXPECT_EQ(vd::arc_factor(0.0), Eigen::Vector2d(1.0, 0.0));
+  EXPECT_NEAR((vd::arc_factor(1e-4 * (1 - 1e-12)) - vd::arc_factor(1e-4 * (1 + 1e-12))).norm(), 0.0,
+              4e-16);  // an ulp or two of values near 1
+}
 
 // ---- the truth ---------------------------------------------------------------------------------
 
