@@ -161,8 +161,9 @@ TEST(TargetMotion, AtAgreesWithFineRk4BetweenAndAcrossCommands) {
       const double tk = t + (stop - t) * k / 4.0;
       s = rk4(s, v, w, tk - (t + (stop - t) * (k - 1) / 4.0), 400);
       const vt::TargetState truth = motion.at(tk);
+      // The position is continuous, also at a command; the commanded values apply from it on.
+      max_err = std::max(max_err, std::hypot(truth.position.x() - s.x, truth.position.y() - s.y));
       if (k < 4 || next >= o.commands.size()) {
-        max_err = std::max(max_err, std::hypot(truth.position.x() - s.x, truth.position.y() - s.y));
         EXPECT_NEAR(truth.heading, s.psi, 1e-10) << "t = " << tk;
         EXPECT_EQ(truth.speed, v) << "t = " << tk;
         EXPECT_EQ(truth.turn_rate, w) << "t = " << tk;
