@@ -16,3 +16,7 @@ target_link_libraries(vigil_bench_solver PRIVATE vigil::vigil benchmark::benchma
 add_executable(vigil_bench_planner bench_planner.cpp)
 target_include_directories(vigil_bench_planner PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(vigil_bench_planner PRIVATE vigil::vigil vigil_build_flags)
+
+# Whole missions of the paper's scenarios (a table, not Google Benchmark).
+add_executable(vigil_bench_mission bench_mission.cpp)
+target_link_libraries(vigil_bench_mission PRIVATE vigil::vigil vigil_build_flags)

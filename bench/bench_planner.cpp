@@ -35,7 +35,7 @@ struct Row {
 /// the certified margin of the exact quantity relative to its bound, e.g. 0.02 = the certified
 /// max |ω| is 2 % below ω_max. 0 would mean no conservatism at all.
 struct Conservatism {
-  std::vector<double> relative_margin[6];  // by ConstraintKind
+  std::vector<double> relative_margin[vp::kConstraintKinds];  // by ConstraintKind
 };
 
 const char* kind_name(int k) {
@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
         "\nconservatism (%s): certified margin of each active constraint relative to its bound\n\n"
         "| constraint | active cases | median | p90 | max |\n|---|---|---|---|---|\n",
         backends.front().first.c_str());
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < vp::kConstraintKinds; ++k) {
       const auto& v = conservatism.relative_margin[k];
       if (v.empty()) continue;
       std::printf("| %-10s | %6zu | %7.4f | %7.4f | %7.4f |\n", kind_name(k), v.size(),

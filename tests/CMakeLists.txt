@@ -1,10 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test binary: every tests/{unit,property}/test_*.cpp is one unit's test file.
+# One test binary: every tests/{unit,property,scenario}/test_*.cpp is one unit's test file.
 file(GLOB VIGIL_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/property/test_*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/property/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/scenario/test_*.cpp)
 add_executable(vigil_tests ${VIGIL_TEST_SOURCES})
 target_include_directories(vigil_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vigil_tests PRIVATE vigil::vigil GTest::gtest_main vigil_build_flags)

@@ -66,6 +66,8 @@ const char* to_string(ConstraintKind k) {
       return "separation";
     case ConstraintKind::kCamera:
       return "camera";
+    case ConstraintKind::kEndClearance:
+      return "end_clearance";
   }
   return "unknown";
 }
@@ -107,6 +109,8 @@ std::optional<std::string> MonitoringSpec::validate() const {
            " rad must lie in (0, pi/2)";
   if (!(outer_radius > 0.0) || !std::isfinite(outer_radius))
     return "MonitoringSpec.outer_radius = " + num(outer_radius) + " m must be finite and > 0";
+  if (!(end_clearance >= 0.0) || !std::isfinite(end_clearance))
+    return "MonitoringSpec.end_clearance = " + num(end_clearance) + " m must be finite and >= 0";
   for (double w : {weight_line_of_sight, weight_speed, weight_acceleration})
     if (!(w >= 0.0) || !std::isfinite(w))
       return "MonitoringSpec: cost weights must be finite and >= 0, got " + num(w);
@@ -294,6 +298,23 @@ class ProblemBuilder {
     };
     for (const auto& [a, b] : pieces(lo, hi, opt_.clearance_pieces))
       add_refined(build, a, b, other, radius);
+  }
+
+  /// ‖p(tf) − q‖² ≥ r²: the last coefficient of the clearance polynomial is its value at tf
+  /// (Property A.1), so this one coefficient is the exact end condition, not a hull bound.
+  void add_end_clearance(const Eigen::Vector2d& q, double radius) {
+    if (!(radius > 0.0)) return;
+    const AffinePolynomial dx =
+        p_.px_ -
+        AffinePolynomial::constant(Eigen::RowVectorXd::Constant(1, q.x()), p_.nx_, p_.t0_, p_.tf_);
+    const AffinePolynomial dy =
+        p_.py_ -
+        AffinePolynomial::constant(Eigen::RowVectorXd::Constant(1, q.y()), p_.nx_, p_.t0_, p_.tf_);
+    QuadraticFamily d = QuadraticFamily::sum_of_products({{dx, dx}, {dy, dy}});
+    d.add_constant(-radius * radius);
+    d *= clearance_scale(radius);
+    d.add_constant(-opt_.backoff);
+    add(ConstraintKind::kEndClearance, d.select({d.size() - 1}));
   }
 
   /// tan β (d·ṗ) ∓ d × ṗ ≥ 0, d = E − p.
@@ -534,6 +555,7 @@ TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
   for (size_t i = 0; i < spec.others.size(); ++i)
     b.add_clearance(ConstraintKind::kSeparation, spec.others[i].trajectory,
                     spec.limits.separation_min, static_cast<int>(i));
+  b.add_end_clearance(spec.target(spec.tf), spec.end_clearance);
   const double T = b.duration();
   const double rv = spec.outer_radius * spec.monitoring_speed;
   if (spec.keep_in_view) {

@@ -101,6 +101,9 @@ TEST(ProblemsCertificate, SoundAgainstDenseSampling) {
           sampled_worst = s.los_max;
           min_kind = false;
           break;
+        case vp::ConstraintKind::kEndClearance:
+          ADD_FAILURE() << "the certificate has no end-clearance check";
+          break;
       }
       if (c.margin == -std::numeric_limits<double>::infinity())
         continue;  // no bound (e.g. d·ṗ ≤ 0)

@@ -79,9 +79,9 @@ const char* to_string(PieceKind k);
 
 /// One planned piece of one UAV, and how much of it was flown.
 struct Piece {
-  PieceKind kind = PieceKind::kFlight;  ///< kFallback: the planner's safe piece was flown
+  PieceKind kind = PieceKind::kFlight;      ///< kFallback: the planner's safe piece was flown
   PieceKind intended = PieceKind::kFlight;  ///< what was asked for (flight or monitoring)
-  int slot = -1;       ///< the monitoring slot it leads to (flight) or serves (monitoring)
+  int slot = -1;              ///< the monitoring slot it leads to (flight) or serves (monitoring)
   double t0 = 0.0, tf = 0.0;  ///< s, the piece's interval
   double planned_at = 0.0;    ///< s (= t0: planning is instantaneous in simulated time)
   double flown_from = 0.0, flown_to = 0.0;  ///< s, the part that was flown (replans cut it)
@@ -114,19 +114,20 @@ struct Summary {
 };
 
 struct Metrics {
-  double coverage = 0.0;       ///< fraction of [t_1, T] with a UAV flying a certified monitoring piece
-  double view_fraction = 0.0;  ///< fraction of [t_1, T] with the true target in a monitoring camera cone
+  double coverage = 0.0;  ///< fraction of [t_1, T] with a UAV flying a certified monitoring piece
+  double view_fraction =
+      0.0;  ///< fraction of [t_1, T] with the true target in a monitoring camera cone
   /// |line-of-sight angle to the true target − heading| of the monitoring UAV, rad, sampled
   /// during [t_1, T]: mean, RMS, 95th percentile, maximum.
   double los_error_mean = 0.0, los_error_rms = 0.0, los_error_p95 = 0.0, los_error_max = 0.0;
   /// Certified over every flown part of every piece (kernel extrema, not samples).
   double min_speed = 0.0, max_speed = 0.0, max_turn_rate = 0.0;  ///< m/s, m/s, rad/s
-  double min_separation = 0.0;         ///< m, over every pair of UAVs
-  double min_target_distance = 0.0;    ///< m, to the true target (certified, minus the fit error)
-  int violations = 0;  ///< flown pieces whose audit fails (must be 0)
-  bool all_certified = false;  ///< every flown piece passed its audit
+  double min_separation = 0.0;                                   ///< m, over every pair of UAVs
+  double min_target_distance = 0.0;  ///< m, to the true target (certified, minus the fit error)
+  int violations = 0;                ///< flown pieces whose audit fails (must be 0)
+  bool all_certified = false;        ///< every flown piece passed its audit
   int plans = 0, replans = 0, fallbacks = 0, solves = 0;
-  Summary solve_time{0, 0, 0, 0};  ///< s, per solver run
+  Summary solve_time{0, 0, 0, 0};   ///< s, per solver run
   double planning_wall_time = 0.0;  ///< s, all planner calls
   double wall_time = 0.0;           ///< s, the whole simulation
 };

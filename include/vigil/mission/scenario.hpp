@@ -27,21 +27,30 @@ struct UavInitial {
 
 /// The hand-off schedule and the monitoring geometry (Sects. 2, 3.1).
 struct MonitoringOptions {
-  double first_start = 30.0;       ///< t_1, s (> 0): UAV 1's first monitoring window starts here
-  double window = 10.0;            ///< T_Δ, s (> 0)
-  double outer_radius = 75.0;      ///< R_O, m (> no_fly_radius)
-  double no_fly_radius = 5.0;      ///< R_T, m (≥ 0)
-  double monitoring_speed = 3.0;   ///< v_m, m/s, in [speed_min, speed_max]
-  double replan_threshold = 5.0;   ///< ε, m (> 0)
+  double first_start = 30.0;      ///< t_1, s (> 0): UAV 1's first monitoring window starts here
+  double window = 10.0;           ///< T_Δ, s (> 0)
+  double outer_radius = 75.0;     ///< R_O, m (> no_fly_radius)
+  double no_fly_radius = 5.0;     ///< R_T, m (≥ 0)
+  double monitoring_speed = 3.0;  ///< v_m, m/s, in [speed_min, speed_max]
+  double replan_threshold = 5.0;  ///< ε, m (> 0)
   /// A piece is not replanned when less than this is left of it, s (≥ 0): the replan could not
   /// change much and a very short polynomial is badly conditioned. Default 2 s.
   double min_replan_horizon = 2.0;
+  /// A monitoring piece ends at least this far from the predicted target, m (≥ 0), so that the
+  /// flight after it can turn away from the no-fly zone (a piece that ends at the no-fly radius
+  /// heading at the target leaves no escape). nullopt: R_T + v_m/ω_max + v_T π/ω_max, with v_T the
+  /// target's measured speed: the next flight turns away at v_m (advancing at most one turn
+  /// radius) while the target closes in during the half turn. Default nullopt.
+  std::optional<double> end_clearance;
 };
 
 struct Scenario {
+  /// Every member at its documented default (out of line: GCC 12 fails on the NSDMI form).
+  Scenario();
+
   std::string name = "unnamed";
   std::uint64_t seed = 1;
-  double duration = 120.0;  ///< T, s (> first_start)
+  double duration = 120.0;       ///< T, s (> first_start)
   std::vector<UavInitial> uavs;  ///< m ≥ 2 UAVs; UAV i (0-based) monitors slot i, i + m, …
   problems::Limits limits;
   double camera_half_angle = 0.17453292519943295;  ///< β, rad, in (0, π/2)
@@ -49,6 +58,10 @@ struct Scenario {
   target::MotionOptions target;
   target::MeasurementOptions measurement;
   target::PredictionOptions prediction;
+  /// The planner of every UAV. Differs from planner::PlannerOptions' defaults in one point: no
+  /// backup back end. On the paper's scenarios SLSQP as backup took 20–120 ms per failing flight
+  /// solve (long flights have hundreds of constraints) and rescued none that the next start point
+  /// of the interior-point method did not (bench/bench_mission.cpp).
   planner::PlannerOptions planner;
   /// Step of the sampled mission metrics (view fraction, line-of-sight error), s (> 0). The
   /// safety metrics are certified, not sampled. Default 0.01 s.

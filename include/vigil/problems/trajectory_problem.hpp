@@ -19,6 +19,7 @@
 ///   no-fly     ‖p − E[p_T]‖² ≥ R_T²                          (Eq. 23)
 ///   separation ‖p − p_j‖² ≥ D_s² for every broadcast p_j overlapping in time (Eq. 22)
 ///   camera     |d × ṗ| ≤ tan β · (d · ṗ), d = E[p_T] − p    (monitoring only; implies d·ṗ ≥ 0)
+///   end        ‖p(tf) − E[p_T](tf)‖² ≥ R_e²                 (monitoring with end_clearance > 0)
 /// Coefficients that do not depend on x (fixed by the boundary conditions) are not passed to the
 /// solver; if one of them is negative the problem is infeasible from its start state, which
 /// `start_violations()` reports.
@@ -104,6 +105,10 @@ struct MonitoringSpec {
   /// false: no camera constraint and no line-of-sight cost — a piece that only has to be safe
   /// (the planner's fallback).
   bool keep_in_view = true;
+  /// m, ≥ 0: the piece ends at least this far from E[p_T(tf)] (0: no such condition). A piece
+  /// that ends next to the no-fly zone heading at the target leaves the next piece no way to turn
+  /// away in time; this keeps room for it (the mission sets it from the turn radius).
+  double end_clearance = 0.0;
   /// Cost weights: line of sight (Eq. 18, normalised), speed regulariser, acceleration energy.
   double weight_line_of_sight = 1.0;
   double weight_speed = 0.1;
@@ -112,7 +117,16 @@ struct MonitoringSpec {
   std::optional<std::string> validate() const;
 };
 
-enum class ConstraintKind { kSpeedMin, kSpeedMax, kTurnRate, kNoFly, kSeparation, kCamera };
+enum class ConstraintKind {
+  kSpeedMin,
+  kSpeedMax,
+  kTurnRate,
+  kNoFly,
+  kSeparation,
+  kCamera,
+  kEndClearance,  ///< monitoring: the end point's distance to E[p_T(tf)] (not a safety bound)
+};
+inline constexpr int kConstraintKinds = 7;
 const char* to_string(ConstraintKind k);
 
 /// A contiguous range of the constraint vector and what it stands for.

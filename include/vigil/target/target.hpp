@@ -49,12 +49,12 @@ struct Command {
 /// `stop_probability`) and a new turn rate (uniform in ±turn_rate_max), held until the next one.
 struct RandomManoeuvres {
   bool enabled = false;
-  double mean_interval = 10.0;  ///< s, > 0
-  double speed_min = 0.0;       ///< m/s, ≥ 0
-  double speed_max = 3.0;       ///< m/s, ≥ speed_min
-  double turn_rate_max = 0.2;   ///< rad/s, ≥ 0
+  double mean_interval = 10.0;    ///< s, > 0
+  double speed_min = 0.0;         ///< m/s, ≥ 0
+  double speed_max = 3.0;         ///< m/s, ≥ speed_min
+  double turn_rate_max = 0.2;     ///< rad/s, ≥ 0
   double stop_probability = 0.0;  ///< in [0, 1]
-  double start = 0.0;           ///< s: no random manoeuvre before this time
+  double start = 0.0;             ///< s: no random manoeuvre before this time
 
   /// Empty when valid; otherwise a message naming the field (as `prefix` + name), its value and
   /// the allowed range.
@@ -180,7 +180,7 @@ struct PredictionOptions {
   /// Target accuracy of the Bernstein representation, m (> 0): the degree is raised until the
   /// certified approximation error is below it, up to `max_degree`.
   double tolerance = 1e-3;
-  int max_degree = 12;       ///< ≥ 1
+  int max_degree = 12;        ///< ≥ 1
   int quadrature_nodes = 32;  ///< Gauss–Legendre nodes per dimension for quadrature (≥ 4)
 
   std::optional<std::string> validate(const std::string& prefix = "target.prediction.") const;
