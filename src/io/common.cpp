@@ -89,11 +89,11 @@ std::optional<solver::Status> parse_solver_status(std::string_view s) {
 }
 
 std::optional<problems::ConstraintKind> parse_constraint(std::string_view s) {
-  using problems::ConstraintKind;
-  static constexpr ConstraintKind kAll[] = {ConstraintKind::kSpeedMin,   ConstraintKind::kSpeedMax,
-                                            ConstraintKind::kTurnRate,   ConstraintKind::kNoFly,
-                                            ConstraintKind::kSeparation, ConstraintKind::kCamera};
-  return find_named(s, kAll, [](ConstraintKind k) { return problems::to_string(k); });
+  for (int k = 0; k < problems::kConstraintKinds; ++k) {
+    const auto kind = static_cast<problems::ConstraintKind>(k);
+    if (s == problems::to_string(kind)) return kind;
+  }
+  return std::nullopt;
 }
 
 std::optional<bernstein::Verdict> parse_verdict(std::string_view s) {

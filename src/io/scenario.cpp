@@ -36,7 +36,7 @@ const std::vector<Level>& levels() {
       {"uav.camera", {"half_angle"}},
       {"monitoring",
        {"first_start", "window", "outer_radius", "no_fly_radius", "monitoring_speed",
-        "replan_threshold", "min_replan_horizon"}},
+        "replan_threshold", "min_replan_horizon", "end_clearance"}},
       {"target", {"initial", "commands", "random", "measurement", "prediction"}},
       {"target.initial", {"position", "heading", "speed", "turn_rate"}},
       {"target.commands[]", {"t", "speed", "turn_rate", "heading"}},
@@ -443,6 +443,12 @@ mission::Scenario read_scenario(Reader& r, const YAML::Node& root) {
     m.read("monitoring_speed", o.monitoring_speed);
     m.read("replan_threshold", o.replan_threshold);
     m.read("min_replan_horizon", o.min_replan_horizon);
+    if (auto v = m.get("end_clearance")) {
+      if (v->IsScalar() && v->Scalar() == "auto")
+        o.end_clearance = std::nullopt;
+      else
+        o.end_clearance = r.number(*v, m.child_path("end_clearance"));
+    }
   }
 
   // target
@@ -621,6 +627,8 @@ Json scenario_to_json(const mission::Scenario& s) {
   m["monitoring_speed"] = number(s.monitoring.monitoring_speed);
   m["replan_threshold"] = number(s.monitoring.replan_threshold);
   m["min_replan_horizon"] = number(s.monitoring.min_replan_horizon);
+  m["end_clearance"] =
+      s.monitoring.end_clearance ? number(*s.monitoring.end_clearance) : Json("auto");
   j["monitoring"] = std::move(m);
 
   Json t = Json::object();

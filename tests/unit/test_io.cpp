@@ -49,6 +49,7 @@ void expect_same(const vm::Scenario& a, const vm::Scenario& b) {
   EXPECT_EQ(ma.monitoring_speed, mb.monitoring_speed);
   EXPECT_EQ(ma.replan_threshold, mb.replan_threshold);
   EXPECT_EQ(ma.min_replan_horizon, mb.min_replan_horizon);
+  EXPECT_EQ(ma.end_clearance, mb.end_clearance);
   const auto &ta = a.target, &tb = b.target;
   EXPECT_EQ(ta.initial.time, tb.initial.time);
   EXPECT_EQ(ta.initial.position, tb.initial.position);
@@ -233,10 +234,11 @@ TEST(IoScenario, JsonRoundTripIsExact) {
   s.duration = 123.456789012345678;
   s.uavs[0].heading = 0.1 + 0.2;  // 0.30000000000000004
   s.uavs[1].turn_rate = -1e-7;
-  s.uavs[2].speed = 2.0 / 3.0;
+  s.uavs[2].speed = 8.0 / 3.0;
   s.limits.separation_min = 1.0000000000000002;
   s.camera_half_angle = 0.2;
   s.monitoring.min_replan_horizon = 1.5;
+  s.monitoring.end_clearance = 12.5;
   vt::Command c;  // a second command, with only a turn rate
   c.time = 50.0;
   c.turn_rate = 0.05;
@@ -273,8 +275,10 @@ TEST(IoScenario, JsonRoundTripIsExact) {
                           "\"none\"",
                           "\"screening_margin\": \"inf\"", "\"sample_period\"", "\"latency\""})
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
-  // The paper's files round-trip too.
+  // The paper's files round-trip too (with end_clearance "auto", the default).
   const vm::Scenario file = io::load_scenario(kScenarios / "scenario2.yaml");
+  EXPECT_FALSE(file.monitoring.end_clearance);
+  EXPECT_NE(io::scenario_json(file).find("\"end_clearance\": \"auto\""), std::string::npos);
   expect_same(file, io::parse_scenario(io::scenario_json(file)));
 }
 
