@@ -92,6 +92,13 @@ vigil_cli_test(check_scenario2
   "-DEXPECT_STDOUT=pieces checked|holds")
 set_tests_properties(cli_check_scenario2 PROPERTIES FIXTURES_REQUIRED vigil_scenario2_run
   TIMEOUT 600)
+# A mission.json whose scenario was edited to a lower turn-rate limit than the flown pieces reach:
+# check must fail with a line per failing piece and exit 1.
+vigil_cli_test(check_fails
+  -DSCENARIO_BASE=${CMAKE_CURRENT_BINARY_DIR}/cli/run_scenario2/out/mission.json
+  -DINPUT_NAME=mission.json "-DEDIT1_FROM=\"turn_rate_max\": 0.6" "-DEDIT1_TO=\"turn_rate_max\": 0.3"
+  "-DARGS=check|mission.json" -DEXPECT_RC=1 "-DEXPECT_STDOUT=FAIL uav|turn_rate|audit")
+set_tests_properties(cli_check_fails PROPERTIES FIXTURES_REQUIRED vigil_scenario2_run)
 add_test(NAME cli_reproducible
   COMMAND ${CMAKE_COMMAND} -DVIGIL=$<TARGET_FILE:vigil_cli>
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible -DSCENARIO=${VIGIL_SCENARIO2}

@@ -2,8 +2,8 @@
 #   VIGIL          the binary
 #   WORK_DIR       scratch directory of this test (emptied first; the command runs in it)
 #   ARGS           the command line, with '|' between arguments (CMake lists do not survive -D)
-#   SCENARIO_BASE  optional: a scenario file copied to WORK_DIR/scenario.yaml after up to five
-#   EDIT1_FROM/EDIT1_TO, …, EDIT5_…   textual replacements (each must match)
+#   SCENARIO_BASE  optional: a file copied to WORK_DIR/INPUT_NAME (default scenario.yaml) after
+#   EDIT1_FROM/EDIT1_TO, …, EDIT5_…   up to five textual replacements (each must match)
 #   EXPECT_RC      expected exit code
 #   EXPECT_STDERR  optional, '|'-separated: texts stderr must contain
 #   EXPECT_STDOUT  optional, '|'-separated: texts stdout must contain
@@ -25,7 +25,10 @@ if(SCENARIO_BASE)
       string(REPLACE "${EDIT${i}_FROM}" "${EDIT${i}_TO}" text "${text}")
     endif()
   endforeach()
-  file(WRITE "${WORK_DIR}/scenario.yaml" "${text}")
+  if(NOT INPUT_NAME)
+    set(INPUT_NAME scenario.yaml)
+  endif()
+  file(WRITE "${WORK_DIR}/${INPUT_NAME}" "${text}")
 endif()
 
 string(REPLACE "|" ";" args "${ARGS}")
