@@ -36,8 +36,8 @@ std::string scenario_json(const mission::Scenario& scenario);
 
 /// mission.json text. `truth_period`: step of the sampled target truth, s.
 std::string mission_json(const mission::MissionResult& result, double truth_period = 0.1);
-/// Reads mission.json text back (scenario, pieces, measurements, solves; metrics are recomputed
-/// by the caller if needed). Throws InputError.
+/// Reads mission.json text back (scenario, pieces, measurements, solves and the metrics as
+/// written; the target truth is not read: rebuild it from the scenario). Throws InputError.
 mission::MissionResult parse_mission(const std::string& text,
                                      const std::string& origin = "mission.json");
 
