@@ -32,6 +32,9 @@ endif()
 if(VIGIL_SANITIZE)
   target_compile_options(vigil_build_flags INTERFACE -fsanitize=${VIGIL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(vigil_build_flags INTERFACE -fsanitize=${VIGIL_SANITIZE})
+  # Scratch arrays that are not cleared between solves are filled with NaN (a read before a write
+  # then fails a test).
+  target_compile_definitions(vigil_build_flags INTERFACE VIGIL_POISON_WORKSPACES=1)
 endif()
 
 # ---- the library -------------------------------------------------------------------------------

@@ -203,8 +203,12 @@ class Simulation {
     const double no_fly = s_.monitoring.no_fly_radius + pred.error_bound;
     std::optional<Curve2d> warm, previous;
     if (replan) {
-      warm = piece(i).trajectory.restrict(t, tf);
-      previous = warm;
+      // The piece being flown is the fallback. It is a good warm start for a monitoring piece
+      // (same end conditions, a moved target); a flight's end has moved by more than ε with the
+      // target, and from the old path the solver needed 70–125 iterations (often ending locally
+      // infeasible) where the fresh Dubins start guess needs 15–25 (scenario 3, t = 1 s).
+      previous = piece(i).trajectory.restrict(t, tf);
+      if (kind == PieceKind::kMonitoring) warm = previous;
     }
     const auto wall = std::chrono::steady_clock::now();
     planner::PlanResult r;

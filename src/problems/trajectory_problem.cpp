@@ -373,16 +373,18 @@ class ProblemBuilder {
     p_.squared_.push_back({s, weight * gram_matrix(deg, p_.tf_ - p_.t0_)});
   }
 
-  /// A further start point for retries, fitted like the initial guess.
-  void add_alternative(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points,
-                       double smoothing = 0.0) {
-    p_.alternatives_.push_back(p_.decision_fitting(times, points, smoothing));
-  }
+  /// A further start point for retries, fitted like the initial guess (at the same times).
+  void add_alternative(const Eigen::Matrix2Xd& points) { alternative_points_.push_back(points); }
 
+  /// Fits the initial guess and the alternatives (one factorisation for all).
   TrajectoryProblem finish_fitting(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points,
                                    double smoothing = 0.0) {
     p_.finalise();
-    p_.initial_ = p_.decision_fitting(times, points, smoothing);
+    alternative_points_.insert(alternative_points_.begin(), points);
+    std::vector<Vector> fits = p_.decision_fitting(times, alternative_points_, smoothing);
+    p_.initial_ = std::move(fits.front());
+    p_.alternatives_.assign(std::make_move_iterator(fits.begin() + 1),
+                            std::make_move_iterator(fits.end()));
     p_.screen();
     return std::move(p_);
   }
@@ -479,6 +481,7 @@ class ProblemBuilder {
   UavState start_;
   Limits limits_;
   TrajectoryProblem p_;
+  std::vector<Eigen::Matrix2Xd> alternative_points_;
   bool flight_ = false;
   int nfree_points_ = 0;
   Eigen::Vector2d u_ = Eigen::Vector2d::UnitX();
@@ -532,7 +535,7 @@ TrajectoryProblem make_flight_problem(const FlightSpec& spec, const FormulationO
     constexpr double kSmoothing = 0.3;
     for (double a : {-0.5, 0.5}) {
       sample(a);
-      b.add_alternative(times, points, kSmoothing);
+      b.add_alternative(points);
     }
     sample(0.0);
     return b.finish_fitting(times, points, kSmoothing);
@@ -609,7 +612,7 @@ TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
   const double hi = spec.limits.speed_max - 0.1 * (spec.limits.speed_max - spec.limits.speed_min);
   for (double f : {0.7, 1.3}) {
     simulate(std::clamp(f * spec.monitoring_speed, lo, hi));
-    b.add_alternative(times, points);
+    b.add_alternative(points);
   }
   simulate(spec.monitoring_speed);
   return b.finish_fitting(times, points);
@@ -818,21 +821,33 @@ Vector TrajectoryProblem::decision_from(const Curve2d& reference) const {
 
 Vector TrajectoryProblem::decision_fitting(const Eigen::VectorXd& times,
                                            const Eigen::Matrix2Xd& points, double smoothing) const {
+  return decision_fitting(times, std::vector<Eigen::Matrix2Xd>{points}, smoothing).front();
+}
+
+std::vector<Vector> TrajectoryProblem::decision_fitting(const Eigen::VectorXd& times,
+                                                        const std::vector<Eigen::Matrix2Xd>& points,
+                                                        double smoothing) const {
   // p(t_s) = Σ_k b_k(t_s) c_k(x) is affine in x: stack both coordinates of every sample.
   const int ns = static_cast<int>(times.size());
   Matrix a(2 * ns, nx_);
-  Vector rhs(2 * ns);
+  Matrix rhs(2 * ns, static_cast<int>(points.size()));
   Eigen::RowVectorXd basis(degree_ + 1);
   for (int s = 0; s < ns; ++s) {
-    // Bernstein basis b_k(τ) = C(n,k) τ^k (1 − τ)^(n−k), τ = (t − t0)/(tf − t0).
+    // Bernstein basis b_k(τ) = C(n,k) τ^k (1 − τ)^(n−k), τ = (t − t0)/(tf − t0), by products.
     const double tau = std::clamp((times[s] - t0_) / (tf_ - t0_), 0.0, 1.0);
-    for (int k = 0; k <= degree_; ++k)
-      basis[k] = bz::binomial(degree_, k) * std::pow(tau, k) * std::pow(1.0 - tau, degree_ - k);
+    double up = 1.0;
+    for (int k = 0; k <= degree_; ++k, up *= tau) basis[k] = bz::binomial(degree_, k) * up;
+    double down = 1.0;
+    for (int k = degree_; k >= 0; --k, down *= 1.0 - tau) basis[k] *= down;
     a.row(2 * s) = basis * px_.alpha().topRows(nx_).transpose();
     a.row(2 * s + 1) = basis * py_.alpha().topRows(nx_).transpose();
-    rhs[2 * s] = points(0, s) - basis.dot(px_.alpha().row(nx_));
-    rhs[2 * s + 1] = points(1, s) - basis.dot(py_.alpha().row(nx_));
+    const double cx = basis.dot(px_.alpha().row(nx_)), cy = basis.dot(py_.alpha().row(nx_));
+    for (size_t j = 0; j < points.size(); ++j) {
+      rhs(2 * s, static_cast<int>(j)) = points[j](0, s) - cx;
+      rhs(2 * s + 1, static_cast<int>(j)) = points[j](1, s) - cy;
+    }
   }
+  Matrix x;
   if (smoothing > 0.0 && quadratic_cost_.rows() == nx_ + 1 &&
       quadratic_cost_.topLeftCorner(nx_, nx_).trace() > 0.0) {
     // Normal equations of ‖A x − b‖² + λ x̃ᵀ Q x̃, λ = smoothing · tr(AᵀA) / tr(Q).
@@ -840,10 +855,16 @@ Vector TrajectoryProblem::decision_fitting(const Eigen::VectorXd& times,
     const Matrix q = quadratic_cost_.topLeftCorner(nx_, nx_);
     const double lam = smoothing * ata.trace() / q.trace();
     const Matrix lhs = ata + lam * q;
-    const Vector r = a.transpose() * rhs - lam * quadratic_cost_.col(nx_).head(nx_);
-    return lhs.ldlt().solve(r);
+    Matrix r = a.transpose() * rhs;
+    r.colwise() -= lam * quadratic_cost_.col(nx_).head(nx_);
+    x = lhs.ldlt().solve(r);
+  } else {
+    x = a.colPivHouseholderQr().solve(rhs);
   }
-  return a.colPivHouseholderQr().solve(rhs);
+  std::vector<Vector> out;
+  out.reserve(points.size());
+  for (int j = 0; j < x.cols(); ++j) out.emplace_back(x.col(j));
+  return out;
 }
 
 }  // namespace vigil::problems

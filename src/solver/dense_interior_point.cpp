@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <new>
 #include <vector>
 
@@ -71,7 +72,8 @@ struct DenseInteriorPoint::Workspace {
   // of freeing and reallocating ≈ 100 KB per solve.
   using VMap = Eigen::Map<Vector>;
   using MMap = Eigen::Map<Matrix>;
-  std::vector<double> pool;
+  std::unique_ptr<double[]> pool;  // uninitialised: see resize()
+  size_t pool_size = 0;
   VMap c{nullptr, 0}, c_trial{nullptr, 0}, wc{nullptr, 0};  // m
   MMap jt{nullptr, 0, 0}, jt_scaled{nullptr, 0, 0};  // n × m: transposed Jacobian, column i = ∇c_i
   VMap g{nullptr, 0}, s{nullptr, 0}, z{nullptr, 0}, ds{nullptr, 0}, ds2{nullptr, 0}, dz{nullptr, 0},
@@ -108,17 +110,26 @@ struct DenseInteriorPoint::Workspace {
     bound_sign.setZero(nb);
     bound_value.setZero(nb);
     const size_t need = static_cast<size_t>(3 * m + 2 * m * n + 12 * mt);
-    if (pool.size() < need) pool.assign(need + need / 2, 0.0);
-    double* at = pool.data();
+    if (pool_size < need) {
+      // Grows at least 4× (and to 32 Ki doubles at first) so that a planner's first few problems
+      // do not each pay for a larger allocation and its first-touch page faults.
+      pool_size = std::max({need, 4 * pool_size, size_t{32768}});
+      pool.reset(new double[pool_size]);
+    }
+    // The m-sized arrays are not cleared: every one is written before it is read, and clearing
+    // ≈ 200 KB per solve was 8 % of a mission's time. The sanitizer build fills them with NaN
+    // instead, so that a read before a write shows up as a failing test.
+#ifdef VIGIL_POISON_WORKSPACES
+    std::fill(pool.get(), pool.get() + pool_size, std::numeric_limits<double>::quiet_NaN());
+#endif
+    double* at = pool.get();
     auto take = [&at](VMap& v, int size) {
       new (&v) VMap(at, size);
-      v.setZero();
       at += size;
     };
     for (VMap* v : {&c, &c_trial, &wc}) take(*v, m);
     for (MMap* a : {&jt, &jt_scaled}) {
       new (a) MMap(at, n, m);
-      a->setZero();
       at += static_cast<size_t>(m) * n;
     }
     for (VMap* v : {&g, &s, &z, &ds, &ds2, &dz, &r_p, &rp2, &sigma, &s_trial, &viol, &corr})

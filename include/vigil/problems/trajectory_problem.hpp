@@ -174,6 +174,10 @@ class TrajectoryProblem final : public solver::Problem {
   /// (a flight's acceleration energy) to the least-squares objective.
   Vector decision_fitting(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points,
                           double smoothing = 0.0) const;
+  /// The same fit for several point sets sampled at the same times (one factorisation).
+  std::vector<Vector> decision_fitting(const Eigen::VectorXd& times,
+                                       const std::vector<Eigen::Matrix2Xd>& points,
+                                       double smoothing = 0.0) const;
   /// A start point: for a flight, the smoothed least-squares fit of the shortest Dubins path
   /// between the fixed start and end poses flown at constant speed; for a monitoring piece, the
   /// fit of a simulated pursuit (steering at the predicted target while the speed relaxes to v_m).
