@@ -187,29 +187,29 @@ Metrics compute_metrics(const MissionResult& r, const target::TargetMotion& moti
   // View fraction and line-of-sight error: sampled at the midpoints of N equal steps.
   const int n = std::max(1, static_cast<int>(std::ceil((T - t1) / s.metrics_sample_period)));
   const double dt = (T - t1) / n;
-  std::vector<size_t> cursor(r.uavs.size(), 0);
+  // The smallest angle over the monitoring UAVs at each sample (∞: nobody monitors), filled
+  // piece by piece so that each piece's velocity curve is formed once.
+  std::vector<double> best(static_cast<size_t>(n), kInf);
+  for (const auto& u : r.uavs)
+    for (const Piece& p : u) {
+      if (p.kind != PieceKind::kMonitoring || !(p.flown_to > p.flown_from)) continue;
+      const int k0 = std::max(0, static_cast<int>(std::ceil((p.flown_from - t1) / dt - 0.5)));
+      const int k1 = std::min(n, static_cast<int>(std::ceil((p.flown_to - t1) / dt - 0.5)));
+      const Curve2d v = p.trajectory.derivative(1);
+      for (int k = k0; k < k1; ++k) {
+        const double t = t1 + (k + 0.5) * dt;  // in [flown_from, flown_to)
+        const Eigen::Vector2d d = motion.at(t).position - p.trajectory(t), w = v(t);
+        const double angle = std::atan2(std::abs(w.x() * d.y() - w.y() * d.x()), w.dot(d));
+        best[static_cast<size_t>(k)] = std::min(best[static_cast<size_t>(k)], angle);
+      }
+    }
   std::vector<double> errors;
   errors.reserve(static_cast<size_t>(n));
   int in_view = 0;
-  const double beta = s.camera_half_angle;
-  for (int k = 0; k < n; ++k) {
-    const double t = t1 + (k + 0.5) * dt;
-    const Eigen::Vector2d target = motion.at(t).position;
-    double best = kInf;
-    for (size_t i = 0; i < r.uavs.size(); ++i) {
-      const auto& u = r.uavs[i];
-      size_t& c = cursor[i];  // flown parts are in time order and t increases
-      while (c < u.size() && !(u[c].flown_to > t)) ++c;
-      if (c >= u.size() || u[c].flown_from > t || u[c].kind != PieceKind::kMonitoring) continue;
-      const Curve2d& p = u[c].trajectory;
-      const Eigen::Vector2d d = target - p(t), v = p.derivative_at(t, 1);
-      const double angle = std::atan2(std::abs(v.x() * d.y() - v.y() * d.x()), v.dot(d));
-      best = std::min(best, angle);
-    }
-    if (best < kInf) {
-      errors.push_back(best);
-      if (best <= beta) ++in_view;
-    }
+  for (double b : best) {
+    if (!(b < kInf)) continue;
+    errors.push_back(b);
+    if (b <= s.camera_half_angle) ++in_view;
   }
   m.view_fraction = static_cast<double>(in_view) / n;
   if (!errors.empty()) {
