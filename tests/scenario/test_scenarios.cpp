@@ -78,6 +78,16 @@ vm::MissionResult run_and_check(const vm::Scenario& s, double min_view_fraction)
   EXPECT_LE(d.max_speed, s.limits.speed_max * (1 + 1e-9)) << s.name;
   EXPECT_LE(d.max_turn_rate, s.limits.turn_rate_max * (1 + 1e-9)) << s.name;
   EXPECT_GE(d.min_separation, s.limits.separation_min) << s.name;
+  // A replan continues the piece it replaces from the replanning time, with the same end time and
+  // purpose (Sect. 3.1).
+  for (const auto& u : r.uavs)
+    for (size_t k = 1; k < u.size(); ++k) {
+      if (!u[k].replan) continue;
+      EXPECT_EQ(u[k - 1].flown_to, u[k].t0) << s.name;
+      EXPECT_EQ(u[k - 1].tf, u[k].tf) << s.name;
+      EXPECT_EQ(u[k - 1].intended, u[k].intended) << s.name;
+      EXPECT_EQ(u[k - 1].slot, u[k].slot) << s.name;
+    }
   // Every UAV planned and flew each of its windows in [t_1, T].
   const vm::Schedule schedule(static_cast<int>(s.uavs.size()), s.monitoring.first_start,
                               s.monitoring.window, s.duration);
@@ -165,7 +175,14 @@ TEST(MissionScenarios, TargetThatTurnsStopsAndGoesOn) {
   go.speed = 2.0;
   go.heading = -1.5;
   s.target.commands.insert(s.target.commands.end(), {turn, stop, go});
-  run_and_check(s, 0.97);
+  const auto r = run_and_check(s, 0.97);
+  // The stop at 62 s and the new heading at 81 s fall inside monitoring windows: those monitoring
+  // pieces are replanned too, not only the flights.
+  int monitoring_replans = 0;
+  for (const auto& u : r.uavs)
+    for (const auto& p : u)
+      monitoring_replans += p.replan && p.intended == vm::PieceKind::kMonitoring;
+  EXPECT_GE(monitoring_replans, 2);
 }
 
 TEST(MissionScenarios, TargetFasterThanTheMonitoringSpeed) {
