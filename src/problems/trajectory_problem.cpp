@@ -121,16 +121,50 @@ std::optional<std::string> MonitoringSpec::validate() const {
 
 // ---- building ----------------------------------------------------------------------------------
 
+/// [a, b] cut into `count` equal sub-intervals (the last one ends exactly at b).
+std::vector<std::pair<double, double>> equal_pieces(double a, double b, int count) {
+  std::vector<std::pair<double, double>> out;
+  for (int i = 0; i < count; ++i)
+    out.emplace_back(a + (b - a) * i / count, i + 1 == count ? b : a + (b - a) * (i + 1) / count);
+  return out;
+}
+
 class ProblemBuilder {
  public:
   ProblemBuilder(const FormulationOptions& options, const UavState& start, double tf,
                  const Limits& limits)
-      : opt_(options), start_(start), limits_(limits) {
+      : opt_(options), start_(start), limits_(limits), p_(own_) {
     if (auto why = options.validate()) throw std::invalid_argument(*why);
     p_.degree_ = options.degree;
     p_.screening_margin_ = options.screening_margin;
+    p_.formulation_ = options;
+    p_.limits_ = limits;
     p_.t0_ = start.time;
     p_.tf_ = tf;
+  }
+  /// Adds to a finished problem (a deferred group's family).
+  explicit ProblemBuilder(TrajectoryProblem& finished)
+      : opt_(finished.formulation_), limits_(finished.limits_), p_(finished) {}
+
+  /// Builds the family of a clearance now (see add_clearance).
+  void build_clearance(ConstraintKind kind, const Curve2d& q, double radius, int other, double lo,
+                       double hi) {
+    const double r2 = radius * radius;
+    auto build = [&](double a, double b) {
+      const AffinePolynomial x = p_.px_.restrict(a, b), y = p_.py_.restrict(a, b);
+      const Curve2d qr = q.restrict(a, b);
+      const AffinePolynomial dx =
+          x - AffinePolynomial::constant(qr.control_points().row(0), p_.nx_, a, b);
+      const AffinePolynomial dy =
+          y - AffinePolynomial::constant(qr.control_points().row(1), p_.nx_, a, b);
+      QuadraticFamily d = QuadraticFamily::sum_of_products({{dx, dx}, {dy, dy}});
+      d.add_constant(-r2);
+      d *= clearance_scale(radius);
+      d.add_constant(-opt_.backoff);  // the back-off in the scaled units (≈ the solver's)
+      return Families{{kind, d}};
+    };
+    for (const auto& [a, b] : pieces(lo, hi, opt_.clearance_pieces))
+      add_refined(build, a, b, other, radius);
   }
 
   /// Lays out the control points: fixed start (c0, c1, c2); for a flight also the fixed end and
@@ -278,26 +312,12 @@ class ProblemBuilder {
     for (const auto& [a, bnd] : pieces(p_.t0_, p_.tf_)) add_refined(build, a, bnd, -1, 0.0);
   }
 
-  /// ‖p − q‖² ≥ r² on the overlap of [t0, tf] with q's interval.
+  /// ‖p − q‖² ≥ r² on the overlap of [t0, tf] with q's interval. Built when the problem is
+  /// finished: a clearance that screening leaves out is only built if a solution violates it.
   void add_clearance(ConstraintKind kind, const Curve2d& q, double radius, int other) {
     const double lo = std::max(p_.t0_, q.t0()), hi = std::min(p_.tf_, q.tf());
     if (!(lo < hi) || radius <= 0.0) return;
-    const double r2 = radius * radius;
-    auto build = [&](double a, double b) {
-      const AffinePolynomial x = p_.px_.restrict(a, b), y = p_.py_.restrict(a, b);
-      const Curve2d qr = q.restrict(a, b);
-      const AffinePolynomial dx =
-          x - AffinePolynomial::constant(qr.control_points().row(0), p_.nx_, a, b);
-      const AffinePolynomial dy =
-          y - AffinePolynomial::constant(qr.control_points().row(1), p_.nx_, a, b);
-      QuadraticFamily d = QuadraticFamily::sum_of_products({{dx, dx}, {dy, dy}});
-      d.add_constant(-r2);
-      d *= clearance_scale(radius);
-      d.add_constant(-opt_.backoff);  // the back-off in the scaled units (≈ the solver's)
-      return Families{{kind, d}};
-    };
-    for (const auto& [a, b] : pieces(lo, hi, opt_.clearance_pieces))
-      add_refined(build, a, b, other, radius);
+    pending_.push_back({kind, q, radius, other, lo, hi});
   }
 
   /// ‖p(tf) − q‖² ≥ r²: the last coefficient of the clearance polynomial is its value at tf
@@ -379,21 +399,54 @@ class ProblemBuilder {
   /// Fits the initial guess and the alternatives (one factorisation for all).
   TrajectoryProblem finish_fitting(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points,
                                    double smoothing = 0.0) {
-    p_.finalise();
     alternative_points_.insert(alternative_points_.begin(), points);
     std::vector<Vector> fits = p_.decision_fitting(times, alternative_points_, smoothing);
     p_.initial_ = std::move(fits.front());
     p_.alternatives_.assign(std::make_move_iterator(fits.begin() + 1),
                             std::make_move_iterator(fits.end()));
-    p_.screen();
-    return std::move(p_);
+    return finish_clearances();
   }
 
   TrajectoryProblem finish(const Curve2d& guess) {
-    p_.finalise();
     p_.initial_ = p_.decision_from(guess);
+    return finish_clearances();
+  }
+
+  /// The pending clearances: deferred when the start guess keeps `screening_margin` clear of
+  /// them (the same test as screen(), on the guess curve's own coefficients), built otherwise.
+  /// Then finalises and screens the rest.
+  TrajectoryProblem finish_clearances() {
+    const Curve2d guess = p_.trajectory(p_.initial_);
+    for (const Pending& c : pending_) {
+      TrajectoryProblem::Group g;
+      g.screenable = true;
+      g.kind = c.kind;
+      g.other = c.other;
+      g.threshold = clearance_threshold(c.radius);
+      g.other_curve = c.q;
+      g.radius = c.radius;
+      g.lo = c.lo;
+      g.hi = c.hi;
+      if (std::isfinite(opt_.screening_margin) &&
+          p_.deferred_min_coefficient(g, guess) >= g.threshold) {
+        g.built = false;
+        g.enabled = false;
+        g.family = QuadraticFamily(p_.nx_);
+        p_.groups_.push_back(std::move(g));
+      } else {
+        build_clearance(c.kind, c.q, c.radius, c.other, c.lo, c.hi);
+      }
+    }
+    p_.finalise();
     p_.screen();
-    return std::move(p_);
+    return std::move(own_);
+  }
+
+  /// Screening threshold of a clearance: every scaled coefficient of ‖d‖² − r² ≥ that of
+  /// (r + margin)² − r², i.e. the guess stays `margin` beyond the radius.
+  double clearance_threshold(double r) const {
+    const double rm = r + opt_.screening_margin;
+    return (rm * rm - r * r) * clearance_scale(r);
   }
 
   double duration() const { return p_.tf_ - p_.t0_; }
@@ -401,11 +454,7 @@ class ProblemBuilder {
  private:
   /// `count` equal sub-intervals of [a, b] (default: FormulationOptions::pieces).
   std::vector<std::pair<double, double>> pieces(double a, double b, int count = 0) const {
-    if (count <= 0) count = opt_.pieces;
-    std::vector<std::pair<double, double>> out;
-    for (int i = 0; i < count; ++i)
-      out.emplace_back(a + (b - a) * i / count, i + 1 == count ? b : a + (b - a) * (i + 1) / count);
-    return out;
+    return equal_pieces(a, b, count <= 0 ? opt_.pieces : count);
   }
 
   /// d = E − p and ṗ on [a, b], all four at the degree of d·ṗ's factors' common form.
@@ -457,10 +506,7 @@ class ProblemBuilder {
       // Screening thresholds on the scaled coefficients (convex hull, Property A.1).
       const double vmin = limits_.speed_min, vmax = limits_.speed_max;
       if (clearance) {
-        // Every scaled coefficient of ‖d‖² − r² ≥ that of (r + margin)² − r²: the guess stays
-        // `margin` beyond the radius.
-        const double r = radius, rm = radius + opt_.screening_margin;
-        g->threshold = (rm * rm - r * r) * clearance_scale(r);
+        g->threshold = clearance_threshold(radius);
       } else if (kind == ConstraintKind::kSpeedMin) {
         // (‖ṗ‖² − v_min²)/v_max² ≥ ((1.5 v_min)² − v_min²)/v_max²: the guess flies ≥ 1.5 v_min.
         g->threshold = 1.25 * vmin * vmin / (vmax * vmax);
@@ -480,7 +526,16 @@ class ProblemBuilder {
   FormulationOptions opt_;
   UavState start_;
   Limits limits_;
-  TrajectoryProblem p_;
+  TrajectoryProblem own_;
+  TrajectoryProblem& p_;  // own_, or a finished problem that gets a deferred group
+  struct Pending {
+    ConstraintKind kind;
+    Curve2d q;
+    double radius;
+    int other;
+    double lo, hi;
+  };
+  std::vector<Pending> pending_;
   std::vector<Eigen::Matrix2Xd> alternative_points_;
   bool flight_ = false;
   int nfree_points_ = 0;
@@ -622,7 +677,8 @@ TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
 
 void TrajectoryProblem::finalise() {
   int kmax = 1;
-  for (const auto& g : groups_) g.family.prepare();
+  for (const auto& g : groups_)
+    if (g.built) g.family.prepare();
   rebuild();
   for (const auto& s : squared_) {
     s.residual.prepare();
@@ -653,7 +709,7 @@ void TrajectoryProblem::screen() {
   bool changed = false;
   Vector v;
   for (auto& g : groups_) {
-    if (!g.screenable) continue;
+    if (!g.screenable || !g.built) continue;
     v.resize(g.family.size());
     g.family.values(initial_, v);
     const bool far = v.minCoeff() >= g.threshold;
@@ -672,12 +728,22 @@ int TrajectoryProblem::screened_out() const {
 int TrajectoryProblem::enable_violated(const Eigen::Ref<const Vector>& x) {
   int k = 0;
   Vector v;
-  for (auto& g : groups_) {
+  std::optional<Curve2d> p;  // formed only for deferred groups
+  for (size_t i = 0; i < groups_.size(); ++i) {
+    Group& g = groups_[i];
     if (g.enabled) continue;
-    v.resize(g.family.size());
-    g.family.values(x, v);
-    if (!(v.minCoeff() >= 0.0)) {
-      g.enabled = true;
+    bool violated;
+    if (g.built) {
+      v.resize(g.family.size());
+      g.family.values(x, v);
+      violated = !(v.minCoeff() >= 0.0);
+    } else {
+      if (!p) p = trajectory(x);
+      violated = !(deferred_min_coefficient(g, *p) >= 0.0);
+      if (violated) build_deferred(groups_[i]);
+    }
+    if (violated) {
+      groups_[i].enabled = true;
       ++k;
     }
   }
@@ -687,11 +753,39 @@ int TrajectoryProblem::enable_violated(const Eigen::Ref<const Vector>& x) {
 
 void TrajectoryProblem::enable_all() {
   bool changed = false;
-  for (auto& g : groups_) {
-    changed = changed || !g.enabled;
-    g.enabled = true;
+  for (size_t i = 0; i < groups_.size(); ++i) {
+    if (!groups_[i].built) build_deferred(groups_[i]);
+    changed = changed || !groups_[i].enabled;
+    groups_[i].enabled = true;
   }
   if (changed) rebuild();
+}
+
+double TrajectoryProblem::deferred_min_coefficient(const Group& g, const Curve2d& p) const {
+  // The coefficients of the family on the same pieces (the refinement only splits pieces whose
+  // fixed coefficients are negative, and then this minimum is negative too).
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& [a, b] : equal_pieces(g.lo, g.hi, formulation_.clearance_pieces)) {
+    const auto d = bz::difference(p.restrict(a, b), g.other_curve.restrict(a, b));
+    if (!d) return -std::numeric_limits<double>::infinity();
+    const bz::Curve1d s = bz::squared_norm(*d);
+    lowest = std::min(lowest, s.control_points().minCoeff());
+  }
+  return (lowest - g.radius * g.radius) * ProblemBuilder::clearance_scale(g.radius) -
+         formulation_.backoff;
+}
+
+void TrajectoryProblem::build_deferred(Group& g) {
+  // Group references stay valid: the builder appends to this group (same kind and other).
+  const ConstraintKind kind = g.kind;
+  const int other = g.other;
+  const Curve2d q = g.other_curve;
+  const double radius = g.radius, lo = g.lo, hi = g.hi;
+  g.built = true;
+  ProblemBuilder b(*this);
+  b.build_clearance(kind, q, radius, other, lo, hi);
+  for (auto& h : groups_)
+    if (h.kind == kind && h.other == other && h.screenable) h.family.prepare();
 }
 
 void solve(solver::Solver& solver, TrajectoryProblem& problem, const Eigen::Ref<const Vector>& x0,

@@ -221,7 +221,16 @@ class TrajectoryProblem final : public solver::Problem {
     bool enabled = true;
     QuadraticFamily family;
     std::vector<ConstraintBlock> blocks;  // offsets within family
+    // A clearance screened out before its family was built (built when first needed): the
+    // other curve q and the radius of ‖p − q‖ ≥ r on [lo, hi].
+    bool built = true;
+    Curve2d other_curve;
+    double radius = 0.0, lo = 0.0, hi = 0.0;
   };
+  /// The smallest scaled clearance coefficient of curve p against group g (for deferred groups:
+  /// what the family's coefficients would be at p's decision vector).
+  double deferred_min_coefficient(const Group& g, const Curve2d& p) const;
+  void build_deferred(Group& g);
 
   struct SquaredTerm {
     QuadraticFamily residual;  // r(x), K functions
@@ -233,6 +242,8 @@ class TrajectoryProblem final : public solver::Problem {
   int nx_ = 0;
   AffinePolynomial px_, py_;
   double screening_margin_ = 15.0;
+  FormulationOptions formulation_;  // to build deferred groups
+  Limits limits_;
   std::vector<Group> groups_;
   QuadraticFamily constraints_;  // the enabled groups, concatenated
   std::vector<ConstraintBlock> blocks_;
