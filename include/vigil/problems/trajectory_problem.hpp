@@ -174,6 +174,10 @@ class TrajectoryProblem final : public solver::Problem {
   /// (a flight's acceleration energy) to the least-squares objective.
   Vector decision_fitting(const Eigen::VectorXd& times, const Eigen::Matrix2Xd& points,
                           double smoothing = 0.0) const;
+  /// The same fit for several point sets sampled at the same times (one factorisation).
+  std::vector<Vector> decision_fitting(const Eigen::VectorXd& times,
+                                       const std::vector<Eigen::Matrix2Xd>& points,
+                                       double smoothing = 0.0) const;
   /// A start point: for a flight, the smoothed least-squares fit of the shortest Dubins path
   /// between the fixed start and end poses flown at constant speed; for a monitoring piece, the
   /// fit of a simulated pursuit (steering at the predicted target while the speed relaxes to v_m).
@@ -217,7 +221,16 @@ class TrajectoryProblem final : public solver::Problem {
     bool enabled = true;
     QuadraticFamily family;
     std::vector<ConstraintBlock> blocks;  // offsets within family
+    // A clearance screened out before its family was built (built when first needed): the
+    // other curve q and the radius of ‖p − q‖ ≥ r on [lo, hi].
+    bool built = true;
+    Curve2d other_curve;
+    double radius = 0.0, lo = 0.0, hi = 0.0;
   };
+  /// The smallest scaled clearance coefficient of curve p against group g (for deferred groups:
+  /// what the family's coefficients would be at p's decision vector).
+  double deferred_min_coefficient(const Group& g, const Curve2d& p) const;
+  void build_deferred(Group& g);
 
   struct SquaredTerm {
     QuadraticFamily residual;  // r(x), K functions
@@ -229,6 +242,8 @@ class TrajectoryProblem final : public solver::Problem {
   int nx_ = 0;
   AffinePolynomial px_, py_;
   double screening_margin_ = 15.0;
+  FormulationOptions formulation_;  // to build deferred groups
+  Limits limits_;
   std::vector<Group> groups_;
   QuadraticFamily constraints_;  // the enabled groups, concatenated
   std::vector<ConstraintBlock> blocks_;
