@@ -138,7 +138,7 @@ void print_summary(const MissionResult& r) {
   row("solves", fmt("%d", m.solves));
   row("solve time median / p90 / max", fmt("%.1f / %.1f / %.1f ms", 1e3 * m.solve_time.median,
                                            1e3 * m.solve_time.p90, 1e3 * m.solve_time.max));
-  row("mission wall time", fmt("%.2f s", m.wall_time));
+  row("mission wall time", fmt("%.1f ms", 1e3 * m.wall_time));
   row("all flown pieces certified",
       m.all_certified ? std::string("yes") : fmt("NO (%d violations)", m.violations));
 }
