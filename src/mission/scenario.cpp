@@ -17,12 +17,7 @@ bool finite(const Eigen::Vector2d& v) {
 }
 
 std::string point(const Eigen::Vector2d& p) {
-  std::string s(1, '[');  // (not "[" + …: GCC 12 warns falsely, -Wrestrict)
-  s += num(p.x());
-  s += ", ";
-  s += num(p.y());
-  s += ']';
-  return s;
+  return bernstein::detail::format_point(p.x(), p.y());
 }
 }  // namespace
 

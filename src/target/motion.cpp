@@ -30,13 +30,7 @@ constexpr double kMaxArcPieces = 1e7;
 const double kSqrt2 = std::sqrt(2.0);
 
 std::string point(const Eigen::Vector2d& p) {
-  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "(" + std::string.
-  std::string out = num(p.x());
-  out.insert(0, 1, '(');
-  out += ", ";
-  out += num(p.y());
-  out += ')';
-  return out;
+  return bernstein::detail::format_point(p.x(), p.y());
 }
 
 /// The state after propagating `s` in closed form to time t (any t, also before s.time).

@@ -57,13 +57,7 @@ std::optional<std::string> check_spread(const Spread& s, const std::string& name
 }
 
 std::string point(const Eigen::Vector2d& p) {
-  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "(" + std::string.
-  std::string out = num(p.x());
-  out.insert(0, 1, '(');
-  out += ", ";
-  out += num(p.y());
-  out += ')';
-  return out;
+  return bernstein::detail::format_point(p.x(), p.y());
 }
 
 std::optional<std::string> check_measurement(const Measurement& m) {

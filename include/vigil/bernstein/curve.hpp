@@ -57,6 +57,16 @@ inline std::string format_number(double v) {
   return std::string(buf.data(), res.ptr);
 }
 
+/// "[x, y]" with format_number, for messages (the YAML list syntax).
+inline std::string format_point(double x, double y) {
+  std::string s(1, '[');  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "[" + str
+  s += format_number(x);
+  s += ", ";
+  s += format_number(y);
+  s += ']';
+  return s;
+}
+
 /// Scratch storage: on the stack for small sizes, on the heap beyond.
 class Scratch {
  public:
