@@ -15,6 +15,9 @@ WERROR ?= OFF
 CMAKE ?= cmake
 CTEST ?= ctest
 DEMO_OUT ?= out/demo
+# Optimisation of the sanitizer build: -O1 with line tables compiles in about half the time of
+# -O2 -g (the sanitizers dominate compile time; CI builds this on two cores).
+ASAN_OPT ?= -O1 -g1 -DNDEBUG
 
 SOURCES := $(shell git ls-files '*.cpp' '*.hpp' 2>/dev/null || find include src apps tests bench examples -name '*.[ch]pp')
 
@@ -43,6 +46,7 @@ test: build
 asan: deps
 	@mkdir -p $(ASAN_DIR)
 	@$(CMAKE) -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVIGIL_BUILD_TESTS=ON \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(ASAN_OPT)" \
 	  -DVIGIL_BUILD_EXAMPLES=OFF -DVIGIL_SANITIZE=address,undefined \
 	  -DVIGIL_WARNINGS_AS_ERRORS=$(WERROR) > $(ASAN_DIR)/configure.log 2>&1 \
 	  || (cat $(ASAN_DIR)/configure.log; exit 1)
