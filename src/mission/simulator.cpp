@@ -131,9 +131,9 @@ class Simulation {
   /// rejection sampling on the length of the Dubins path (turn radius v_m/ω_max) from the start
   /// pose to the hand-off pose on the circle around the predicted target, accepted when it needs
   /// at most kBudget of what v_max allows. After kDraws rejections the shortest draw is taken.
-  /// Every flight consumes exactly kDraws numbers of the stream, so the angles of later flights
-  /// do not depend on how many draws this one needed.
-  /// A replanned flight keeps its angle when that is still comfortably reachable (`keep`).
+  /// A draw consumes exactly kDraws numbers of the stream, so later angles do not depend on how
+  /// many candidates this one rejected. A replanned flight keeps its angle (`keep`) when that is
+  /// still comfortably reachable, and draws (consuming kDraws numbers) only when it is not.
   double entry_angle(const problems::UavState& start, double tf,
                      std::optional<double> keep = std::nullopt) {
     constexpr int kDraws = 16;
