@@ -86,7 +86,12 @@ std::optional<std::string> Scenario::validate() const {
   if (auto why = target.validate("target.")) return why;
   if (auto why = measurement.validate("target.measurement.")) return why;
   if (auto why = prediction.validate("target.prediction.")) return why;
-  if (auto why = planner.validate()) return "planner: " + *why;
+  if (auto why = planner.validate()) {
+    // The planner names its fields as in C++; the scenario file's keys are planner.<field>.
+    for (const char* cxx : {"FormulationOptions.", "PlannerOptions."})
+      if (why->rfind(cxx, 0) == 0) return "planner." + why->substr(std::string(cxx).size());
+    return "planner: " + *why;
+  }
   if (!std::isfinite(metrics_sample_period) || !(metrics_sample_period > 0.0) ||
       !(metrics_sample_period <= m.window))
     return "metrics.sample_period = " + num(metrics_sample_period) +

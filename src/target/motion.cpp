@@ -130,7 +130,7 @@ std::optional<std::string> MotionOptions::validate(const std::string& prefix) co
     const Command& c = commands[i];
     const std::string p = prefix + "commands[" + std::to_string(i) + "].";
     if (!std::isfinite(c.time) || !(c.time >= 0.0))
-      return p + "time = " + num(c.time) + " s must be finite and >= 0";
+      return p + "t = " + num(c.time) + " s must be finite and >= 0";
     if (c.speed && (!std::isfinite(*c.speed) || !(*c.speed >= 0.0)))
       return p + "speed = " + num(*c.speed) + " m/s must be finite and >= 0";
     if (c.turn_rate && !std::isfinite(*c.turn_rate))

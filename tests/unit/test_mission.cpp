@@ -113,6 +113,12 @@ TEST(MissionScenario, ValidationNamesTheKeyTheValueAndTheRange) {
   s = vm::paper_scenario(2);
   s.camera_half_angle = 2.0;
   expect_message(s, "uav.camera.half_angle", "2");
+  s = vm::paper_scenario(2);
+  s.planner.formulation.degree = 2;  // the scenario file's planner.degree
+  expect_message(s, "planner.degree", "2");
+  s = vm::paper_scenario(2);
+  s.target.commands[0].time = -1.0;  // the scenario file's key is t
+  expect_message(s, "target.commands[0].t", "-1");
 }
 
 TEST(MissionScenario, AnUnreachableScheduleIsRejectedWithTheReason) {

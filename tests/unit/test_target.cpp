@@ -656,7 +656,7 @@ TEST(TargetValidate, MessagesNameTheKeyAndTheValue) {
       << message_of(o.validate());
   o = scenario();
   o.commands[4].time = -3.0;
-  EXPECT_TRUE(contains(o.validate(), "target.commands[4].time = -3")) << message_of(o.validate());
+  EXPECT_TRUE(contains(o.validate(), "target.commands[4].t = -3")) << message_of(o.validate());
   o = scenario();
   o.initial.time = 1.0;
   EXPECT_TRUE(contains(o.validate(), "target.initial.time = 1 s must be 0"));

@@ -38,7 +38,7 @@ struct TargetState {
 /// target), turn rate (rad/s), heading (rad; an instantaneous change of heading, as in the
 /// paper's Scenario 3).
 struct Command {
-  double time = 0.0;
+  double time = 0.0;  ///< s (the scenario file's key `t`)
   std::optional<double> speed;
   std::optional<double> turn_rate;
   std::optional<double> heading;
