@@ -10,6 +10,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "vigil/bernstein/curve.hpp"
 
@@ -19,6 +20,18 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
+/// P_n(x) and P_n'(x) by the three-term recurrence (k+1) P_{k+1} = (2k+1) x P_k − k P_{k−1},
+/// with P_n' = n (x P_n − P_{n−1}) / (x² − 1) (|x| < 1).
+std::pair<double, double> legendre(int n, double x) {
+  double p0 = 1.0, p1 = x;
+  for (int k = 1; k < n; ++k) {
+    const double p2 = ((2.0 * k + 1.0) * x * p1 - k * p0) / (k + 1.0);
+    p0 = p1;
+    p1 = p2;
+  }
+  return {p1, n * (x * p1 - p0) / (x * x - 1.0)};
+}
+
 GaussLegendre compute_gauss_legendre(int n) {
   GaussLegendre rule;
   rule.nodes.assign(n, 0.0);
@@ -26,29 +39,14 @@ GaussLegendre compute_gauss_legendre(int n) {
   // The roots are symmetric: compute the non-negative half by Newton from Tricomi's estimate.
   for (int i = 0; i < (n + 1) / 2; ++i) {
     double x = std::cos(kPi * (i + 0.75) / (n + 0.5));
-    double dp = 1.0;
     for (int iter = 0; iter < 100; ++iter) {
-      // Three-term recurrence: (k+1) P_{k+1} = (2k+1) x P_k − k P_{k−1}.
-      double p0 = 1.0, p1 = x;
-      for (int k = 1; k < n; ++k) {
-        const double p2 = ((2.0 * k + 1.0) * x * p1 - k * p0) / (k + 1.0);
-        p0 = p1;
-        p1 = p2;
-      }
-      // P_n' = n (x P_n − P_{n−1}) / (x² − 1).
-      dp = n * (x * p1 - p0) / (x * x - 1.0);
-      const double dx = p1 / dp;
+      const auto [p, dp] = legendre(n, x);
+      const double dx = p / dp;
       x -= dx;
       if (std::abs(dx) <= 1e-16) break;
     }
-    // Recompute the derivative at the converged root for the weight.
-    double p0 = 1.0, p1 = x;
-    for (int k = 1; k < n; ++k) {
-      const double p2 = ((2.0 * k + 1.0) * x * p1 - k * p0) / (k + 1.0);
-      p0 = p1;
-      p1 = p2;
-    }
-    dp = n * (x * p1 - p0) / (x * x - 1.0);
+    // The derivative at the converged root, for the weight.
+    const double dp = legendre(n, x).second;
     const double w = 2.0 / ((1.0 - x * x) * dp * dp);
     rule.nodes[i] = -x;
     rule.nodes[n - 1 - i] = x;
