@@ -418,24 +418,25 @@ class ProblemBuilder {
   TrajectoryProblem finish_clearances() {
     const Curve2d guess = p_.trajectory(p_.initial_);
     for (const Pending& c : pending_) {
+      const double threshold = clearance_threshold(c.radius);
+      if (!std::isfinite(opt_.screening_margin) ||
+          !(p_.clearance_min_coefficient(guess, c.q, c.radius, c.lo, c.hi) >= threshold)) {
+        build_clearance(c.kind, c.q, c.radius, c.other, c.lo, c.hi);
+        continue;
+      }
       TrajectoryProblem::Group g;
       g.screenable = true;
       g.kind = c.kind;
       g.other = c.other;
-      g.threshold = clearance_threshold(c.radius);
+      g.threshold = threshold;
+      g.enabled = false;
+      g.built = false;
+      g.family = QuadraticFamily(p_.nx_);
       g.other_curve = c.q;
       g.radius = c.radius;
       g.lo = c.lo;
       g.hi = c.hi;
-      if (std::isfinite(opt_.screening_margin) &&
-          p_.deferred_min_coefficient(g, guess) >= g.threshold) {
-        g.built = false;
-        g.enabled = false;
-        g.family = QuadraticFamily(p_.nx_);
-        p_.groups_.push_back(std::move(g));
-      } else {
-        build_clearance(c.kind, c.q, c.radius, c.other, c.lo, c.hi);
-      }
+      p_.groups_.push_back(std::move(g));
     }
     p_.finalise();
     p_.screen();
@@ -729,8 +730,7 @@ int TrajectoryProblem::enable_violated(const Eigen::Ref<const Vector>& x) {
   int k = 0;
   Vector v;
   std::optional<Curve2d> p;  // formed only for deferred groups
-  for (size_t i = 0; i < groups_.size(); ++i) {
-    Group& g = groups_[i];
+  for (Group& g : groups_) {
     if (g.enabled) continue;
     bool violated;
     if (g.built) {
@@ -739,11 +739,11 @@ int TrajectoryProblem::enable_violated(const Eigen::Ref<const Vector>& x) {
       violated = !(v.minCoeff() >= 0.0);
     } else {
       if (!p) p = trajectory(x);
-      violated = !(deferred_min_coefficient(g, *p) >= 0.0);
-      if (violated) build_deferred(groups_[i]);
+      violated = !(clearance_min_coefficient(*p, g.other_curve, g.radius, g.lo, g.hi) >= 0.0);
+      if (violated) build_deferred(g);
     }
     if (violated) {
-      groups_[i].enabled = true;
+      g.enabled = true;
       ++k;
     }
   }
@@ -753,39 +753,36 @@ int TrajectoryProblem::enable_violated(const Eigen::Ref<const Vector>& x) {
 
 void TrajectoryProblem::enable_all() {
   bool changed = false;
-  for (size_t i = 0; i < groups_.size(); ++i) {
-    if (!groups_[i].built) build_deferred(groups_[i]);
-    changed = changed || !groups_[i].enabled;
-    groups_[i].enabled = true;
+  for (Group& g : groups_) {
+    if (!g.built) build_deferred(g);
+    changed = changed || !g.enabled;
+    g.enabled = true;
   }
   if (changed) rebuild();
 }
 
-double TrajectoryProblem::deferred_min_coefficient(const Group& g, const Curve2d& p) const {
+double TrajectoryProblem::clearance_min_coefficient(const Curve2d& p, const Curve2d& q,
+                                                    double radius, double lo, double hi) const {
   // The coefficients of the family on the same pieces (the refinement only splits pieces whose
   // fixed coefficients are negative, and then this minimum is negative too).
   double lowest = std::numeric_limits<double>::infinity();
-  for (const auto& [a, b] : equal_pieces(g.lo, g.hi, formulation_.clearance_pieces)) {
-    const auto d = bz::difference(p.restrict(a, b), g.other_curve.restrict(a, b));
+  for (const auto& [a, b] : equal_pieces(lo, hi, formulation_.clearance_pieces)) {
+    const auto d = bz::difference(p.restrict(a, b), q.restrict(a, b));
     if (!d) return -std::numeric_limits<double>::infinity();
     const bz::Curve1d s = bz::squared_norm(*d);
     lowest = std::min(lowest, s.control_points().minCoeff());
   }
-  return (lowest - g.radius * g.radius) * ProblemBuilder::clearance_scale(g.radius) -
+  return (lowest - radius * radius) * ProblemBuilder::clearance_scale(radius) -
          formulation_.backoff;
 }
 
 void TrajectoryProblem::build_deferred(Group& g) {
-  // Group references stay valid: the builder appends to this group (same kind and other).
-  const ConstraintKind kind = g.kind;
-  const int other = g.other;
-  const Curve2d q = g.other_curve;
-  const double radius = g.radius, lo = g.lo, hi = g.hi;
+  // The builder finds this group by its kind and other UAV and appends to it (groups_ does not
+  // grow, so the reference stays valid).
   g.built = true;
   ProblemBuilder b(*this);
-  b.build_clearance(kind, q, radius, other, lo, hi);
-  for (auto& h : groups_)
-    if (h.kind == kind && h.other == other && h.screenable) h.family.prepare();
+  b.build_clearance(g.kind, g.other_curve, g.radius, g.other, g.lo, g.hi);
+  g.family.prepare();
 }
 
 void solve(solver::Solver& solver, TrajectoryProblem& problem, const Eigen::Ref<const Vector>& x0,

@@ -227,9 +227,10 @@ class TrajectoryProblem final : public solver::Problem {
     Curve2d other_curve;
     double radius = 0.0, lo = 0.0, hi = 0.0;
   };
-  /// The smallest scaled clearance coefficient of curve p against group g (for deferred groups:
-  /// what the family's coefficients would be at p's decision vector).
-  double deferred_min_coefficient(const Group& g, const Curve2d& p) const;
+  /// The smallest scaled coefficient of the clearance ‖p − q‖ ≥ r on [lo, hi] for the curve p:
+  /// what the clearance family's coefficients would be at p's decision vector.
+  double clearance_min_coefficient(const Curve2d& p, const Curve2d& q, double radius, double lo,
+                                   double hi) const;
   void build_deferred(Group& g);
 
   struct SquaredTerm {
