@@ -19,13 +19,11 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-/// Everything one UAV knows and does; `planner` is its own.
+/// A UAV's own planner and the piece it is flying. What the piece is for (its slot, flight or
+/// monitoring) and the prediction it was planned with are in the piece itself.
 struct UavRun {
   planner::Planner planner;
-  int current = -1;         // index of the piece being flown
-  bool monitoring = false;  // the current piece serves a window
-  int slot = 0;             // the slot the current piece leads to or serves
-  Eigen::Vector2d reference_end = Eigen::Vector2d::Zero();  // E[p_T(t_plan, tf)] when planned
+  int current = -1;  // index of the piece being flown
 };
 
 class Simulation {
@@ -65,8 +63,9 @@ class Simulation {
       const UavInitial& u = s_.uavs[i];
       const auto start =
           problems::UavState::from_heading(0.0, u.position, u.heading, u.speed, u.turn_rate);
-      uavs_[i].slot = schedule_.next_slot(i, 0);
-      plan_nominal(i, start);
+      const int slot = schedule_.next_slot(i, 0);
+      plan(i, start, PieceKind::kFlight, slot, schedule_.slot_start(slot),
+           entry_angle(start, schedule_.slot_start(slot)), false);
     }
     report(progress, 0.0);
     for (;;) {
@@ -75,18 +74,8 @@ class Simulation {
       for (int i = 0; i < uavs(); ++i) t = std::min(t, piece(i).tf);
       if (!(t < s_.duration)) break;
       const bool measured = receive(t);
-      for (int i = 0; i < uavs(); ++i) {
-        UavRun& u = uavs_[i];
-        if (piece(i).tf > t) continue;
-        const problems::UavState start = problems::UavState::on(piece(i).trajectory, t);
-        if (u.monitoring) {
-          u.monitoring = false;
-          u.slot = schedule_.next_slot(i, u.slot + 1);
-        } else {
-          u.monitoring = true;
-        }
-        plan_nominal(i, start);
-      }
+      for (int i = 0; i < uavs(); ++i)
+        if (piece(i).tf <= t) plan_next(i, t);
       if (measured)
         for (int i = 0; i < uavs(); ++i) maybe_replan(i, t);
       report(progress, t);
@@ -169,34 +158,35 @@ class Simulation {
     return path ? path->length() - budget : kInf;
   }
 
-  /// The next piece at its nominal start: a flight to the UAV's next window (new random entry
-  /// angle), or the monitoring piece of the window that starts now.
-  void plan_nominal(int i, const problems::UavState& start) {
-    UavRun& u = uavs_[i];
-    if (u.monitoring) {
-      plan(i, start, PieceKind::kMonitoring, schedule_.slot_end(u.slot), 0.0, false);
+  /// The piece after the one ending at t: after a flight, the monitoring piece of its window;
+  /// after a monitoring piece, a flight to the UAV's next window (new random entry angle).
+  void plan_next(int i, double t) {
+    const Piece& done = piece(i);
+    const problems::UavState start = problems::UavState::on(done.trajectory, t);
+    if (done.intended == PieceKind::kFlight) {
+      plan(i, start, PieceKind::kMonitoring, done.slot, schedule_.slot_end(done.slot), 0.0, false);
     } else {
-      const double tf = schedule_.slot_start(u.slot);
-      plan(i, start, PieceKind::kFlight, tf, entry_angle(start, tf), false);
+      const int slot = schedule_.next_slot(i, done.slot + 1);
+      const double tf = schedule_.slot_start(slot);
+      plan(i, start, PieceKind::kFlight, slot, tf, entry_angle(start, tf), false);
     }
   }
 
   /// Section 3.1's trigger: the expected end position has moved more than ε since the piece was
   /// planned; replan it from the exact current state with the same t_f.
   void maybe_replan(int i, double t) {
-    const UavRun& u = uavs_[i];
     const Piece& p = piece(i);
     if (p.planned_at >= t || p.tf - t < s_.monitoring.min_replan_horizon) return;
     const Eigen::Vector2d now = target::expected_position(latest_, p.tf, s_.prediction);
-    if (!((now - u.reference_end).norm() > s_.monitoring.replan_threshold)) return;
+    if (!((now - p.prediction(p.tf)).norm() > s_.monitoring.replan_threshold)) return;
     const problems::UavState start = problems::UavState::on(p.trajectory, t);
     const double alpha =
         p.intended == PieceKind::kFlight ? entry_angle(start, p.tf, p.entry_angle) : 0.0;
-    plan(i, start, p.intended, p.tf, alpha, true);
+    plan(i, start, p.intended, p.slot, p.tf, alpha, true);
   }
 
-  void plan(int i, const problems::UavState& start, PieceKind kind, double tf, double alpha,
-            bool replan) {
+  void plan(int i, const problems::UavState& start, PieceKind kind, int slot, double tf,
+            double alpha, bool replan) {
     UavRun& u = uavs_[i];
     const double t = start.time;
     const target::Prediction pred = target::predict(latest_, t, tf, s_.prediction);
@@ -271,7 +261,7 @@ class Simulation {
               r.status == planner::PlanStatus::kFallbackPrevious)
                  ? kind
                  : PieceKind::kFallback;
-    p.slot = u.slot;
+    p.slot = slot;
     p.t0 = t;
     p.tf = tf;
     p.planned_at = t;
@@ -288,7 +278,6 @@ class Simulation {
     if (u.current >= 0) pieces[static_cast<size_t>(u.current)].flown_to = t;
     pieces.push_back(std::move(p));
     u.current = static_cast<int>(pieces.size()) - 1;
-    u.reference_end = pred.curve(tf);
     board_.publish(i, pieces.back().trajectory);
   }
 
