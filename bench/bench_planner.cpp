@@ -3,7 +3,8 @@
 // monitoring problems (tests/support/planning_cases.hpp). Single solves, no retries: this measures
 // the back ends, not the fallback chain.
 //
-//   vigil_bench_planner [--cases N] [--seed S] [--backend ipm|slsqp|all]
+//   vigil_bench_planner [--cases N] [--seed S] [--backend ipm|slsqp|all] [--pieces K]
+//                       [--degree N] [--worst K]   (--worst: list the K slowest single solves)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -28,7 +29,22 @@ struct Row {
   std::vector<int> iterations;
   int certified = 0;
   int converged = 0;
+  /// Per case (single-solve rows): solver status, whether the certificate held, others.
+  std::vector<std::string> detail;
 };
+
+/// The `count` slowest cases of a row, one line each.
+void print_worst(const char* kind, const char* backend, const Row& r, int count) {
+  std::vector<size_t> order(r.ms.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&r](size_t a, size_t b) { return r.ms[a] > r.ms[b]; });
+  std::printf("\nslowest %s solves (%s): case, ms, iterations, outcome\n", kind, backend);
+  for (size_t k = 0; k < order.size() && static_cast<int>(k) < count; ++k) {
+    const size_t i = order[k];
+    std::printf("  %4zu %8.3f ms %4d it  %s\n", i, r.ms[i], r.iterations[i],
+                i < r.detail.size() ? r.detail[i].c_str() : "");
+  }
+}
 
 /// Conservatism of the coefficient constraints: for every constraint block with a tight
 /// coefficient at the solution (scaled value ≤ 1e-6: the solver pressed it against its bound),
@@ -91,6 +107,15 @@ void run_one(vs::Solver& solver, vp::TrajectoryProblem& problem, const Spec& spe
   row.iterations.push_back(r.iterations);
   row.certified += cert.holds;
   row.converged += r.converged();
+  std::string detail = std::string(vs::to_string(r.status)) +
+                       (cert.holds ? ", certified" : ", NOT certified") + ", " +
+                       std::to_string(spec.others.size()) + " others";
+  if (!cert.holds) {
+    for (const auto& k : cert.checks)
+      if (k.verdict != vigil::bernstein::Verdict::kSatisfied)
+        detail += std::string(", fails ") + vp::to_string(k.kind);
+  }
+  row.detail.push_back(std::move(detail));
   record_conservatism(problem, r, cert, conservatism);
 }
 
@@ -100,6 +125,7 @@ int main(int argc, char** argv) {
   int cases = 300;
   std::uint64_t seed = 2026;
   std::string which = "all";
+  int worst = 0;
   vp::FormulationOptions formulation;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--cases") && i + 1 < argc)
@@ -108,6 +134,8 @@ int main(int argc, char** argv) {
       seed = std::strtoull(argv[++i], nullptr, 10);
     else if (!std::strcmp(argv[i], "--backend") && i + 1 < argc)
       which = argv[++i];
+    else if (!std::strcmp(argv[i], "--worst") && i + 1 < argc)
+      worst = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--pieces") && i + 1 < argc)
       formulation.pieces = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--degree") && i + 1 < argc)
@@ -115,7 +143,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: %s [--cases N] [--seed S] [--backend ipm|slsqp|all] [--pieces K] "
-                   "[--degree N]\n",
+                   "[--degree N] [--worst K]\n",
                    argv[0]);
       return 2;
     }
@@ -154,6 +182,10 @@ int main(int argc, char** argv) {
     }
     print("flight", name.c_str(), flight);
     print("monitoring", name.c_str(), monitoring);
+    if (worst > 0) {
+      print_worst("flight", name.c_str(), flight, worst);
+      print_worst("monitoring", name.c_str(), monitoring, worst);
+    }
   }
   if (!backends.empty()) {
     std::printf(

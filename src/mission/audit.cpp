@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "metrics.hpp"
+#include "vigil/bernstein/binomial.hpp"
 #include "vigil/bernstein/distance.hpp"
 #include "vigil/mission/mission.hpp"
 
@@ -18,6 +19,41 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPositionJump = 1e-6, kVelocityJump = 1e-6, kAccelerationJump = 1e-5;
 
 constexpr auto num = &vigil::bernstein::detail::format_number;
+
+/// A curve in the power basis of its normalised parameter, for sampling it many times: position
+/// and velocity by Horner's rule in O(n) instead of de Casteljau's O(n²). The conversion loses
+/// about 2ⁿ in relative accuracy (≈ 1e-12 m at degree 10 and 100 m), irrelevant to sampled
+/// metrics; certified quantities never use it.
+class PowerForm {
+ public:
+  explicit PowerForm(const Curve2d& c)
+      : a_(2, c.degree() + 1), t0_(c.t0()), inv_duration_(1.0 / (c.tf() - c.t0())) {
+    const int n = c.degree();
+    const auto& cp = c.control_points();
+    // a_k = C(n, k) Σ_{i ≤ k} (−1)^{k−i} C(k, i) c_i.
+    for (int k = 0; k <= n; ++k) {
+      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+      for (int i = 0; i <= k; ++i)
+        sum += ((k - i) % 2 == 0 ? 1.0 : -1.0) * bernstein::binomial(k, i) * cp.col(i);
+      a_.col(k) = bernstein::binomial(n, k) * sum;
+    }
+  }
+  void evaluate(double t, Eigen::Vector2d& position, Eigen::Vector2d& velocity) const {
+    const double u = (t - t0_) * inv_duration_;
+    const int n = static_cast<int>(a_.cols()) - 1;
+    Eigen::Vector2d p = a_.col(n), v = Eigen::Vector2d::Zero();
+    for (int k = n - 1; k >= 0; --k) {
+      v = v * u + p;  // d/du of the partial Horner sum
+      p = p * u + a_.col(k);
+    }
+    position = p;
+    velocity = v * inv_duration_;
+  }
+
+ private:
+  Eigen::Matrix2Xd a_;
+  double t0_, inv_duration_;
+};
 
 /// The flown part of one piece.
 struct Part {
@@ -195,10 +231,12 @@ Metrics compute_metrics(const MissionResult& r, const target::TargetMotion& moti
       if (p.kind != PieceKind::kMonitoring || !(p.flown_to > p.flown_from)) continue;
       const int k0 = std::max(0, static_cast<int>(std::ceil((p.flown_from - t1) / dt - 0.5)));
       const int k1 = std::min(n, static_cast<int>(std::ceil((p.flown_to - t1) / dt - 0.5)));
-      const Curve2d v = p.trajectory.derivative(1);
+      const PowerForm f(p.trajectory);
       for (int k = k0; k < k1; ++k) {
         const double t = t1 + (k + 0.5) * dt;  // in [flown_from, flown_to)
-        const Eigen::Vector2d d = motion.at(t).position - p.trajectory(t), w = v(t);
+        Eigen::Vector2d position, w;
+        f.evaluate(t, position, w);
+        const Eigen::Vector2d d = motion.at(t).position - position;
         const double angle = std::atan2(std::abs(w.x() * d.y() - w.y() * d.x()), w.dot(d));
         best[static_cast<size_t>(k)] = std::min(best[static_cast<size_t>(k)], angle);
       }

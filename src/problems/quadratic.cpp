@@ -1,6 +1,7 @@
 #include "vigil/problems/quadratic.hpp"
 
 #include <algorithm>
+#include <deque>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -90,6 +91,28 @@ AffinePolynomial AffinePolynomial::operator*(double k) const {
 
 // ---- QuadraticFamily ---------------------------------------------------------------------------
 
+namespace {
+
+/// Eq. 27's weights C(m, j) C(n, i) / C(m + n, i + j) of the product of degrees m and n, computed
+/// once per thread and (m, n): problems are built many times with the same few degrees.
+const Eigen::MatrixXd& product_weights(int m, int n) {
+  struct Cached {
+    int m, n;
+    Eigen::MatrixXd w;
+  };
+  thread_local std::deque<Cached> cache;  // a deque: references stay valid as it grows
+  for (const Cached& c : cache)
+    if (c.m == m && c.n == n) return c.w;
+  Eigen::MatrixXd w(m + 1, n + 1);
+  for (int j = 0; j <= m; ++j)
+    for (int i = 0; i <= n; ++i)
+      w(j, i) = bz::binomial(m, j) * bz::binomial(n, i) / bz::binomial(m + n, i + j);
+  cache.push_back({m, n, std::move(w)});
+  return cache.back().w;
+}
+
+}  // namespace
+
 QuadraticFamily QuadraticFamily::product(const AffinePolynomial& f, const AffinePolynomial& g) {
   if (f.nx() != g.nx() || f.t0() != g.t0() || f.tf() != g.tf())
     throw std::invalid_argument("QuadraticFamily::product: factors differ in nx or interval");
@@ -115,10 +138,7 @@ QuadraticFamily QuadraticFamily::product(const AffinePolynomial& f, const Affine
   p.g0 = p.g.row(g.nx()).transpose();
   range(p.f, p.f_lo, p.f_hi);
   range(p.g, p.g_lo, p.g_hi);
-  p.w.resize(m + 1, n + 1);
-  for (int j = 0; j <= m; ++j)
-    for (int i = 0; i <= n; ++i)
-      p.w(j, i) = bz::binomial(m, j) * bz::binomial(n, i) / bz::binomial(m + n, i + j);
+  p.w = product_weights(m, n);
   QuadraticFamily out(f.nx());
   Product prod;
   prod.d = std::move(fac);

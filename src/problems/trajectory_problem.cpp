@@ -633,6 +633,8 @@ TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
   const double dt = T / steps;
   Eigen::VectorXd times(samples);
   Eigen::Matrix2Xd points(2, samples);
+  // Per-step factors of the turn-rate decay and the speed relaxation (time constants 1 s, 2 s).
+  const double omega_decay = std::exp(-dt), speed_gain = 1.0 - std::exp(-dt / 2.0);
   auto simulate = [&](double speed_goal) {
     Eigen::Vector2d pos = spec.start.position;
     double psi = spec.start.heading(), speed = spec.start.speed(), omega = spec.start.turn_rate();
@@ -651,9 +653,9 @@ TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
             2.0 * std::remainder(std::atan2(d.y(), d.x()) - psi, 2.0 * 3.141592653589793),
             -omega_cap, omega_cap);
       } else {
-        omega *= std::exp(-dt);
+        omega *= omega_decay;
       }
-      speed += (speed_goal - speed) * (1.0 - std::exp(-dt / 2.0));
+      speed += (speed_goal - speed) * speed_gain;
       psi += omega * dt;
       pos += speed * dt * Eigen::Vector2d(std::cos(psi), std::sin(psi));
     }
