@@ -77,6 +77,10 @@ vigil_cli_test(bad_check_not_json -DSCENARIO_BASE=${VIGIL_SCENARIO2} "-DARGS=che
 vigil_cli_test(bad_check_missing "-DARGS=check|none/mission.json" -DEXPECT_RC=2
   "-DEXPECT_STDERR=none/mission.json")
 
+# The fault-injection example runs to the end and every flown piece certifies (exit 0).
+vigil_cli_test(faults_example
+  "-DARGS=run|${PROJECT_SOURCE_DIR}/examples/scenarios/faults.yaml|--out|out" -DEXPECT_RC=0
+  "-DEXPECT_STDOUT=faults / conflicts|all flown pieces certified     yes")
 vigil_cli_test(help "-DARGS=--help" -DEXPECT_RC=0 "-DEXPECT_STDOUT=run|check|--version|Exit codes")
 vigil_cli_test(run_help "-DARGS=run|--help" -DEXPECT_RC=0
   "-DEXPECT_STDOUT=SCENARIO.yaml|--out|--quiet|--reproducible")

@@ -135,6 +135,9 @@ void print_summary(const MissionResult& r) {
   row("certified min separation", fmt("%.2f m", m.min_separation));
   row("min distance to true target", fmt("%.2f m", m.min_target_distance));
   row("plans / replans / fallbacks", fmt("%d / %d / %d", m.plans, m.replans, m.fallbacks));
+  if (!s.faults.empty())
+    row("faults / conflicts (unresolved)",
+        fmt("%zu injected / %d (%d)", s.faults.size(), m.conflicts, m.unresolved_conflicts));
   row("solves", fmt("%d", m.solves));
   row("solve time median / p90 / max", fmt("%.1f / %.1f / %.1f ms", 1e3 * m.solve_time.median,
                                            1e3 * m.solve_time.p90, 1e3 * m.solve_time.max));

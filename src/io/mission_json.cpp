@@ -94,6 +94,8 @@ Json metrics_json(const mission::Metrics& m) {
   j["plans"] = m.plans;
   j["replans"] = m.replans;
   j["fallbacks"] = m.fallbacks;
+  j["conflicts"] = m.conflicts;
+  j["unresolved_conflicts"] = m.unresolved_conflicts;
   j["solves"] = m.solves;
   j["solve_time"] = summary_json(m.solve_time);
   j["planning_wall_time"] = number(m.planning_wall_time);
@@ -278,6 +280,10 @@ class Reader {
     x.plans = integer(m, p, "plans");
     x.replans = integer(m, p, "replans");
     x.fallbacks = integer(m, p, "fallbacks");
+    // Absent in files written before the fault injection existed: none then.
+    if (m.contains("conflicts")) x.conflicts = integer(m, p, "conflicts");
+    if (m.contains("unresolved_conflicts"))
+      x.unresolved_conflicts = integer(m, p, "unresolved_conflicts");
     x.solves = integer(m, p, "solves");
     const std::string sp = join(p, "solve_time");
     const auto& st = field(m, p, "solve_time");

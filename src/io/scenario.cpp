@@ -29,7 +29,8 @@ struct Level {
 
 const std::vector<Level>& levels() {
   static const std::vector<Level> kLevels = {
-      {"", {"name", "seed", "duration", "uav", "monitoring", "target", "planner", "metrics"}},
+      {"",
+       {"name", "seed", "duration", "uav", "monitoring", "target", "planner", "metrics", "faults"}},
       {"uav", {"initial", "limits", "camera"}},
       {"uav.initial[]", {"position", "heading", "speed", "turn_rate"}},
       {"uav.limits", {"speed_min", "speed_max", "turn_rate_max", "separation_min"}},
@@ -39,7 +40,7 @@ const std::vector<Level>& levels() {
         "replan_threshold", "min_replan_horizon", "end_clearance"}},
       {"target", {"initial", "commands", "random", "measurement", "prediction"}},
       {"target.initial", {"position", "heading", "speed", "turn_rate"}},
-      {"target.commands[]", {"t", "speed", "turn_rate", "heading"}},
+      {"target.commands[]", {"t", "speed", "turn_rate", "heading", "jump"}},
       {"target.random",
        {"enabled", "mean_interval", "speed_min", "speed_max", "turn_rate_max", "stop_probability",
         "start"}},
@@ -54,6 +55,7 @@ const std::vector<Level>& levels() {
        {"degree", "pieces", "clearance_pieces", "backend", "backup_backend", "max_attempts",
         "screening_margin"}},
       {"metrics", {"sample_period"}},
+      {"faults[]", {"kind", "from", "to", "uav", "sender", "delay"}},
   };
   return kLevels;
 }
@@ -389,6 +391,20 @@ planner::Backend read_backend(Reader& r, const YAML::Node& node, const std::stri
   r.fail(&node, path, "expected " + one_of(names) + ", got '" + s + "'");
 }
 
+const std::vector<std::string_view>& fault_kind_names() {
+  static const std::vector<std::string_view> kNames = {"solver_failure", "solver_timeout",
+                                                       "measurement_loss", "measurement_delay",
+                                                       "broadcast_loss"};
+  return kNames;
+}
+
+std::optional<mission::Fault::Kind> parse_fault_kind(const std::string& s) {
+  const auto& names = fault_kind_names();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (s == names[i]) return static_cast<mission::Fault::Kind>(i);
+  return std::nullopt;
+}
+
 mission::Scenario read_scenario(Reader& r, const YAML::Node& root) {
   mission::Scenario s;
   const Mapping top(r, root, "", "");
@@ -466,9 +482,9 @@ mission::Scenario read_scenario(Reader& r, const YAML::Node& root) {
     if (auto node = t.get("commands")) {
       const std::string cpath = "target.commands";
       if (!node->IsSequence())
-        r.fail(
-            &*node, cpath,
-            "expected a list of commands ({t, speed, turn_rate, heading}), got " + describe(*node));
+        r.fail(&*node, cpath,
+               "expected a list of commands ({t, speed, turn_rate, heading, jump}), got " +
+                   describe(*node));
       for (std::size_t k = 0; k < node->size(); ++k) {
         const std::string path = cpath + "[" + std::to_string(k) + "]";
         const Mapping c(r, (*node)[k], path, "target.commands[]");
@@ -477,8 +493,10 @@ mission::Scenario read_scenario(Reader& r, const YAML::Node& root) {
         c.read("speed", cmd.speed);
         c.read("turn_rate", cmd.turn_rate);
         c.read("heading", cmd.heading);
-        if (!cmd.speed && !cmd.turn_rate && !cmd.heading)
-          r.fail(&c.node(), path, "a command must set at least one of speed, turn_rate or heading");
+        if (auto j = c.get("jump")) cmd.jump = r.point(*j, c.child_path("jump"));
+        if (!cmd.speed && !cmd.turn_rate && !cmd.heading && !cmd.jump)
+          r.fail(&c.node(), path,
+                 "a command must set at least one of speed, turn_rate, heading or jump");
         s.target.commands.push_back(cmd);
       }
     }
@@ -550,6 +568,32 @@ mission::Scenario read_scenario(Reader& r, const YAML::Node& root) {
   if (auto node = top.get("metrics")) {
     const Mapping m(r, *node, "metrics", "metrics");
     m.read("sample_period", s.metrics_sample_period);
+  }
+
+  // faults
+  if (auto node = top.get("faults")) {
+    if (!node->IsSequence())
+      r.fail(&*node, "faults",
+             "expected a list of faults ({kind, from, to, uav, sender, delay}), got " +
+                 describe(*node));
+    for (std::size_t k = 0; k < node->size(); ++k) {
+      const std::string path = "faults[" + std::to_string(k) + "]";
+      const Mapping f(r, (*node)[k], path, "faults[]");
+      mission::Fault fault;
+      const YAML::Node kind_node = f.required("kind");
+      const std::string kind = r.text(kind_node, f.child_path("kind"));
+      const auto parsed = parse_fault_kind(kind);
+      if (!parsed)
+        r.fail(&kind_node, f.child_path("kind"),
+               "expected " + one_of(fault_kind_names()) + ", got '" + kind + "'");
+      fault.kind = *parsed;
+      fault.from = f.required_number("from");
+      fault.to = f.required_number("to");
+      f.read("uav", fault.uav);
+      f.read("sender", fault.sender);
+      f.read("delay", fault.delay);
+      s.faults.push_back(fault);
+    }
   }
   return s;
 }
@@ -645,6 +689,7 @@ Json scenario_to_json(const mission::Scenario& s) {
     if (c.speed) e["speed"] = number(*c.speed);
     if (c.turn_rate) e["turn_rate"] = number(*c.turn_rate);
     if (c.heading) e["heading"] = number(*c.heading);
+    if (c.jump) e["jump"] = point_json(*c.jump);
     commands.push_back(std::move(e));
   }
   t["commands"] = std::move(commands);
@@ -692,6 +737,19 @@ Json scenario_to_json(const mission::Scenario& s) {
 
   j["metrics"] = Json::object();
   j["metrics"]["sample_period"] = number(s.metrics_sample_period);
+
+  Json faults = Json::array();
+  for (const auto& f : s.faults) {
+    Json e = Json::object();
+    e["kind"] = std::string(fault_kind_names()[static_cast<std::size_t>(f.kind)]);
+    e["from"] = number(f.from);
+    e["to"] = number(f.to);
+    if (f.uav >= 0) e["uav"] = f.uav;
+    if (f.sender >= 0) e["sender"] = f.sender;
+    if (f.kind == mission::Fault::Kind::kMeasurementDelay) e["delay"] = number(f.delay);
+    faults.push_back(std::move(e));
+  }
+  j["faults"] = std::move(faults);
   return j;
 }
 

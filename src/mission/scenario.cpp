@@ -96,7 +96,45 @@ std::optional<std::string> Scenario::validate() const {
       !(metrics_sample_period <= m.window))
     return "metrics.sample_period = " + num(metrics_sample_period) +
            " s must be finite, > 0 and <= monitoring.window = " + num(m.window) + " s";
+  for (size_t k = 0; k < faults.size(); ++k) {
+    const Fault& f = faults[k];
+    const std::string key = "faults[" + std::to_string(k) + "].";
+    const int n = static_cast<int>(uavs.size());
+    if (!std::isfinite(f.from) || !(f.from >= 0.0))
+      return key + "from = " + num(f.from) + " s must be finite and >= 0";
+    if (!std::isfinite(f.to) || !(f.to >= f.from))
+      return key + "to = " + num(f.to) + " s must be finite and >= " + key +
+             "from = " + num(f.from) + " s";
+    const bool needs_uav = f.kind == Fault::Kind::kSolverFailure ||
+                           f.kind == Fault::Kind::kSolverTimeout ||
+                           f.kind == Fault::Kind::kBroadcastLoss;
+    if (needs_uav && !(f.uav >= 0 && f.uav < n))
+      return key + "uav = " + std::to_string(f.uav) + " must name a UAV: 0 to " +
+             std::to_string(n - 1) + " (the index in uav.initial)";
+    if (f.kind == Fault::Kind::kBroadcastLoss &&
+        !(f.sender >= 0 && f.sender < n && f.sender != f.uav))
+      return key + "sender = " + std::to_string(f.sender) + " must name another UAV: 0 to " +
+             std::to_string(n - 1) + ", not uav = " + std::to_string(f.uav);
+    if (f.kind == Fault::Kind::kMeasurementDelay && (!std::isfinite(f.delay) || !(f.delay > 0.0)))
+      return key + "delay = " + num(f.delay) + " s must be finite and > 0";
+  }
   return check_schedule(*this);
+}
+
+const char* to_string(Fault::Kind k) {
+  switch (k) {
+    case Fault::Kind::kSolverFailure:
+      return "solver_failure";
+    case Fault::Kind::kSolverTimeout:
+      return "solver_timeout";
+    case Fault::Kind::kMeasurementLoss:
+      return "measurement_loss";
+    case Fault::Kind::kMeasurementDelay:
+      return "measurement_delay";
+    case Fault::Kind::kBroadcastLoss:
+      return "broadcast_loss";
+  }
+  return "unknown";
 }
 
 std::optional<std::string> check_schedule(const Scenario& s) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "metrics.hpp"
+#include "vigil/bernstein/distance.hpp"
 #include "vigil/mission/mission.hpp"
 #include "vigil/problems/dubins.hpp"
 
@@ -37,7 +38,15 @@ class Simulation {
         board_(static_cast<int>(s.uavs.size())) {
     result_.scenario = s;
     result_.measurements = target::measure(motion_, s.measurement, s.duration, s.seed);
+    apply_measurement_faults(result_.measurements);
     result_.uavs.resize(s.uavs.size());
+    const bool lossy = std::any_of(s.faults.begin(), s.faults.end(), [](const Fault& f) {
+      return f.kind == Fault::Kind::kBroadcastLoss;
+    });
+    if (lossy) {
+      views_.assign(s.uavs.size(), FleetBoard(static_cast<int>(s.uavs.size())));
+      stale_.assign(s.uavs.size(), std::vector<bool>(s.uavs.size(), false));
+    }
     for (size_t i = 0; i < s.uavs.size(); ++i) uavs_.push_back({planner::Planner(s.planner)});
     // What is known at t = 0 (the paper: the target's position at t0 is known).
     latest_.state = s.target.initial;
@@ -90,6 +99,8 @@ class Simulation {
     result_.metrics.plans = plans_;
     result_.metrics.replans = replans_;
     result_.metrics.fallbacks = fallbacks_;
+    result_.metrics.conflicts = conflicts_;
+    result_.metrics.unresolved_conflicts = unresolved_conflicts_;
     result_.metrics.planning_wall_time = planning_time_;
     result_.metrics.wall_time = seconds_since(wall);
     return std::move(result_);
@@ -105,6 +116,81 @@ class Simulation {
 
   void report(const std::function<void(const Progress&)>& progress, double t) const {
     if (progress) progress({t, s_.duration, plans_, replans_});
+  }
+
+  // ---- faults ---------------------------------------------------------------------------------
+
+  /// Measurement loss and delay: a lost measurement never arrives, a delayed one arrives later
+  /// (they are still used by their time stamps, so a late one never replaces a newer one).
+  void apply_measurement_faults(std::vector<target::Measurement>& ms) const {
+    std::erase_if(ms, [this](const target::Measurement& m) {
+      return std::any_of(s_.faults.begin(), s_.faults.end(), [&m](const Fault& f) {
+        return f.kind == Fault::Kind::kMeasurementLoss && f.active(m.state.time);
+      });
+    });
+    for (target::Measurement& m : ms)
+      for (const Fault& f : s_.faults)
+        if (f.kind == Fault::Kind::kMeasurementDelay && f.active(m.state.time))
+          m.available += f.delay;
+    std::stable_sort(ms.begin(), ms.end(),
+                     [](const target::Measurement& a, const target::Measurement& b) {
+                       return a.available < b.available;
+                     });
+  }
+
+  /// Whether `listener` misses what `sender` broadcasts at t.
+  bool lost(int listener, int sender, double t) const {
+    return std::any_of(s_.faults.begin(), s_.faults.end(), [&](const Fault& f) {
+      return f.kind == Fault::Kind::kBroadcastLoss && f.uav == listener && f.sender == sender &&
+             f.active(t);
+    });
+  }
+
+  /// What UAV i knows of the others' trajectories: the exact board, or with broadcast-loss faults
+  /// its own copy, which misses what it did not hear.
+  const FleetBoard& view(int i) const { return views_.empty() ? board_ : views_[i]; }
+
+  /// Publishes UAV i's new piece to everyone who hears it at t.
+  void broadcast(int i, const Curve2d& piece, double t) {
+    board_.publish(i, piece);
+    for (int j = 0; j < static_cast<int>(views_.size()); ++j) {
+      if (j == i) continue;
+      if (lost(j, i, t)) {
+        stale_[j][i] = true;
+        continue;
+      }
+      views_[j].publish(i, piece);
+      stale_[j][i] = false;  // the new piece replaces everything from t on
+    }
+  }
+
+  /// After UAV i published a piece planned against a stale view of the UAVs in `stale_senders`,
+  /// each of them that hears it checks its own piece against it (certified, Eq. 22) and replans
+  /// at once when they could come closer than D_s. Only the UAV whose view is exact can resolve
+  /// the conflict; the cascade is bounded by the number of UAVs.
+  void resolve_conflicts(int i, const std::vector<int>& stale_senders, double t) {
+    if (stale_senders.empty() || conflict_depth_ > uavs()) return;
+    ++conflict_depth_;
+    const Curve2d mine = piece(i).trajectory;  // a copy: the replans below add pieces
+    for (int k : stale_senders) {
+      if (lost(k, i, t)) continue;  // k did not hear it either: nobody can tell (docs/mission.md)
+      const Piece& theirs = piece(k);
+      const double hi = std::min(theirs.tf, mine.tf());
+      if (!(theirs.tf > t) || !(hi > t)) continue;  // k plans its next piece now anyway
+      const auto check = bernstein::check_temporal_separation(
+          theirs.trajectory.restrict(t, hi), mine.restrict(t, hi), s_.limits.separation_min);
+      if (check.verdict == bernstein::Verdict::kSatisfied) continue;
+      const problems::UavState start = problems::UavState::on(theirs.trajectory, t);
+      const double alpha = theirs.intended == PieceKind::kFlight
+                               ? entry_angle(start, theirs.tf, theirs.entry_angle)
+                               : 0.0;
+      ++conflicts_;
+      plan(k, start, theirs.intended, theirs.slot, theirs.tf, alpha, true);
+      const Piece& now = piece(k);
+      const bool resolved = now.planned_at == t && now.replan && now.certificate.holds;
+      if (!resolved) ++unresolved_conflicts_;
+    }
+    --conflict_depth_;
   }
 
   /// R_T + v_m/ω_max + v_T π/ω_max: the next flight turns away at v_m (advancing by at most one
@@ -200,6 +286,15 @@ class Simulation {
       previous = piece(i).trajectory.restrict(t, tf);
       if (kind == PieceKind::kMonitoring) warm = previous;
     }
+    for (const Fault& f : s_.faults)
+      if ((f.kind == Fault::Kind::kSolverFailure || f.kind == Fault::Kind::kSolverTimeout) &&
+          f.uav == i && f.active(t))
+        u.planner.inject_failure(f.kind == Fault::Kind::kSolverTimeout
+                                     ? solver::Status::kTimeLimit
+                                     : solver::Status::kNumericalFailure);
+    std::vector<int> stale_senders;  // whose broadcasts this plan may have missed
+    for (int k = 0; k < static_cast<int>(stale_.size()); ++k)
+      if (k != i && stale_[i][k]) stale_senders.push_back(k);
     const auto wall = std::chrono::steady_clock::now();
     planner::PlanResult r;
     if (kind == PieceKind::kFlight) {
@@ -212,7 +307,7 @@ class Simulation {
       f.no_fly_radius = no_fly;
       f.monitoring_speed = s_.monitoring.monitoring_speed;
       f.limits = s_.limits;
-      f.others = board_.others(i, t, tf);
+      f.others = view(i).others(i, t, tf);
       r = u.planner.plan_flight(f, warm, previous);
     } else {
       problems::MonitoringSpec m;
@@ -224,7 +319,7 @@ class Simulation {
       m.no_fly_radius = no_fly;
       m.monitoring_speed = s_.monitoring.monitoring_speed;
       m.limits = s_.limits;
-      m.others = board_.others(i, t, tf);
+      m.others = view(i).others(i, t, tf);
       m.end_clearance = s_.monitoring.end_clearance.value_or(default_end_clearance());
       r = u.planner.plan_monitoring(m, warm, previous);
     }
@@ -278,14 +373,18 @@ class Simulation {
     if (u.current >= 0) pieces[static_cast<size_t>(u.current)].flown_to = t;
     pieces.push_back(std::move(p));
     u.current = static_cast<int>(pieces.size()) - 1;
-    board_.publish(i, pieces.back().trajectory);
+    broadcast(i, pieces.back().trajectory, t);
+    resolve_conflicts(i, stale_senders, t);
   }
 
   const Scenario& s_;
   Schedule schedule_;
   target::TargetMotion motion_;
   Rng angles_;
-  FleetBoard board_;
+  FleetBoard board_;                      // what every UAV flies (exact)
+  std::vector<FleetBoard> views_;         // per UAV, with broadcast-loss faults only
+  std::vector<std::vector<bool>> stale_;  // stale_[i][k]: i missed k's latest broadcast
+  int conflict_depth_ = 0, conflicts_ = 0, unresolved_conflicts_ = 0;
   std::vector<UavRun> uavs_;
   target::Measurement latest_;
   MissionResult result_;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "vigil/solver/dense_interior_point.hpp"
 #include "vigil/solver/nlopt_slsqp.hpp"
@@ -113,6 +114,7 @@ struct Planner::Impl {
   Candidate run_with(solver::Solver& solver, Backend kind, TrajectoryProblem& problem,
                      const Eigen::VectorXd& x0, const CertificateSpec& cspec, int attempt,
                      bool fallback, double entry_angle, PlanResult& out) {
+    if (active_failure && !fallback) return injected(kind, attempt, entry_angle, out);
     problems::solve(solver, problem, x0, nullptr, result);
     SolveRecord rec;
     rec.backend = kind;
@@ -142,6 +144,24 @@ struct Planner::Impl {
     out.solves.push_back(rec);
     return c;
   }
+
+  /// A solver run that the fault injection makes fail: recorded like a failed solve, no point.
+  Candidate injected(Backend kind, int attempt, double entry_angle, PlanResult& out) const {
+    SolveRecord rec;
+    rec.backend = kind;
+    rec.attempt = attempt;
+    rec.status = *active_failure;
+    rec.entry_angle = entry_angle;
+    rec.certified = false;
+    out.solves.push_back(rec);
+    Candidate c;
+    c.entry_angle = entry_angle;
+    c.certificate.holds = false;
+    return c;
+  }
+
+  /// inject_failure(): pending until the next plan starts, active during it.
+  std::optional<solver::Status> pending_failure, active_failure;
 
   /// Steps 3–4 of the fallback chain and the final verdict, shared by both kinds of piece: the
   /// previous plan if it still certifies against `spec`, else a certified safe piece, else
@@ -215,10 +235,39 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
       return;
     }
   }
-  const MonitoringSpec ss = safe_spec(start, tf, target, no_fly_radius, limits, others);
+  MonitoringSpec ss = safe_spec(start, tf, target, no_fly_radius, limits, others);
+  TrajectoryProblem safe = problems::make_monitoring_problem(ss, options.formulation);
+  bool relaxed = false;
+  if (!safe.start_violations().empty()) {
+    // The start already breaks a clearance (another UAV or the target came too close, e.g. after
+    // a fault): nothing can be certified, but the UAV must still fly something. Without the
+    // clearances it breaks, the safe piece is the least-bad plan; it is solved, never certified
+    // (the certificate below is the full one) and reported as kNoSafePlan.
+    std::vector<problems::Broadcast> kept;
+    bool drop_no_fly = false, other_kinds = false;
+    for (const auto& v : safe.start_violations()) {
+      if (v.kind == problems::ConstraintKind::kNoFly) drop_no_fly = true;
+      if (v.kind != problems::ConstraintKind::kSeparation &&
+          v.kind != problems::ConstraintKind::kNoFly)
+        other_kinds = true;
+    }
+    for (size_t k = 0; k < others.size(); ++k) {
+      const bool violated = std::any_of(safe.start_violations().begin(),
+                                        safe.start_violations().end(), [k](const auto& v) {
+                                          return v.kind == problems::ConstraintKind::kSeparation &&
+                                                 v.other == static_cast<int>(k);
+                                        });
+      if (!violated) kept.push_back(others[k]);
+    }
+    if (!other_kinds) {
+      ss = safe_spec(start, tf, target, drop_no_fly ? 0.0 : no_fly_radius, limits, kept);
+      safe = problems::make_monitoring_problem(ss, options.formulation);
+      relaxed = true;
+    }
+  }
+  // Always certified against everything (a relaxed piece therefore never certifies).
   const CertificateSpec safe_cspec = certificate_spec(limits, target, no_fly_radius, std::nullopt,
                                                       others, options.certificate_tolerance);
-  TrajectoryProblem safe = problems::make_monitoring_problem(ss, options.formulation);
   if (safe.start_violations().empty()) {
     // The start guess, then its alternatives (slower, faster).
     for (size_t g = 0; g <= safe.alternative_guesses().size(); ++g) {
@@ -238,6 +287,7 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
     }
   }
   out.status = PlanStatus::kNoSafePlan;
+  if (relaxed) out.message += "the start state breaks a clearance; ";
   if (best) {
     out.trajectory = std::move(best->trajectory);
     out.certificate = std::move(best->certificate);
@@ -248,9 +298,14 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
   }
 }
 
+void Planner::inject_failure(solver::Status status) {
+  impl_->pending_failure = status;
+}
+
 PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curve2d>& warm_start,
                                 const std::optional<Curve2d>& previous) {
   const auto t_start = std::chrono::steady_clock::now();
+  impl_->active_failure = std::exchange(impl_->pending_failure, std::nullopt);
   PlanResult out;
   if (auto why = options_.validate()) {
     out.message = *why;
@@ -319,6 +374,7 @@ PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
                                     const std::optional<Curve2d>& warm_start,
                                     const std::optional<Curve2d>& previous) {
   const auto t_start = std::chrono::steady_clock::now();
+  impl_->active_failure = std::exchange(impl_->pending_failure, std::nullopt);
   PlanResult out;
   if (auto why = options_.validate()) {
     out.message = *why;

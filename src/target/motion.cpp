@@ -137,6 +137,7 @@ std::optional<std::string> MotionOptions::validate(const std::string& prefix) co
       return p + "turn_rate = " + num(*c.turn_rate) + " rad/s must be finite";
     if (c.heading && !std::isfinite(*c.heading))
       return p + "heading = " + num(*c.heading) + " rad must be finite";
+    if (c.jump && !c.jump->allFinite()) return p + "jump = " + point(*c.jump) + " m must be finite";
   }
   return random.validate(prefix + "random.");
 }
@@ -192,6 +193,7 @@ TargetMotion::TargetMotion(const MotionOptions& options, double duration, std::u
       segments_.push_back({current, e.time});
       current = propagate(current, e.time);
     }
+    if (e.jump) current.position += *e.jump;
     if (e.speed) current.speed = *e.speed;
     if (e.turn_rate) current.turn_rate = *e.turn_rate;
     if (e.heading) current.heading = *e.heading;

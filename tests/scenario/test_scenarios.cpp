@@ -6,47 +6,13 @@
 
 #include <cmath>
 
+#include "support/mission_sampling.hpp"
 #include "vigil/mission/mission.hpp"
 
 namespace vm = vigil::mission;
 namespace vt = vigil::target;
 
 namespace {
-
-/// The worst sampled values of the flown mission (1 ms steps), independent of the kernel.
-struct Sampled {
-  double min_speed = 1e300, max_speed = 0.0, max_turn_rate = 0.0, min_separation = 1e300;
-  double min_true_distance = 1e300;
-};
-
-Sampled sample(const vm::MissionResult& r, const vt::TargetMotion& motion, double dt = 1e-3) {
-  Sampled s;
-  const double T = r.scenario.duration;
-  const int n = static_cast<int>(T / dt);
-  std::vector<size_t> cursor(r.uavs.size(), 0);
-  std::vector<Eigen::Vector2d> pos(r.uavs.size());
-  for (int k = 0; k <= n; ++k) {
-    const double t = std::min(T, k * dt);
-    const Eigen::Vector2d target = motion.at(t).position;
-    for (size_t i = 0; i < r.uavs.size(); ++i) {
-      const auto& u = r.uavs[i];
-      size_t& c = cursor[i];
-      while (c + 1 < u.size() && !(u[c].flown_to > t && u[c].flown_to > u[c].flown_from)) ++c;
-      const auto& p = u[c].trajectory;
-      const Eigen::Vector2d v = p.derivative_at(t, 1), a = p.derivative_at(t, 2);
-      pos[i] = p(t);
-      s.min_speed = std::min(s.min_speed, v.norm());
-      s.max_speed = std::max(s.max_speed, v.norm());
-      s.max_turn_rate =
-          std::max(s.max_turn_rate, std::abs(v.x() * a.y() - v.y() * a.x()) / v.squaredNorm());
-      s.min_true_distance = std::min(s.min_true_distance, (pos[i] - target).norm());
-    }
-    for (size_t i = 0; i < pos.size(); ++i)
-      for (size_t j = i + 1; j < pos.size(); ++j)
-        s.min_separation = std::min(s.min_separation, (pos[i] - pos[j]).norm());
-  }
-  return s;
-}
 
 /// Runs `s` and checks everything the mission promises.
 vm::MissionResult run_and_check(const vm::Scenario& s, double min_view_fraction) {
@@ -68,7 +34,7 @@ vm::MissionResult run_and_check(const vm::Scenario& s, double min_view_fraction)
   EXPECT_LE(a.max_turn_rate, s.limits.turn_rate_max) << s.name;
   EXPECT_GE(a.min_separation, s.limits.separation_min) << s.name;
   // ...and consistent with dense sampling: a certified lower bound is below every sample.
-  const Sampled d = sample(r, motion);
+  const vigil::testing::Sampled d = vigil::testing::sample(r, motion);
   EXPECT_LE(a.min_speed, d.min_speed + 1e-9) << s.name;
   EXPECT_GE(a.max_speed, d.max_speed - 1e-9) << s.name;
   EXPECT_GE(a.max_turn_rate, d.max_turn_rate - 1e-9) << s.name;

@@ -62,6 +62,7 @@ void expect_same(const vm::Scenario& a, const vm::Scenario& b) {
     EXPECT_EQ(ta.commands[k].speed, tb.commands[k].speed) << k;
     EXPECT_EQ(ta.commands[k].turn_rate, tb.commands[k].turn_rate) << k;
     EXPECT_EQ(ta.commands[k].heading, tb.commands[k].heading) << k;
+    EXPECT_EQ(ta.commands[k].jump, tb.commands[k].jump) << k;
   }
   EXPECT_EQ(ta.random.enabled, tb.random.enabled);
   EXPECT_EQ(ta.random.mean_interval, tb.random.mean_interval);
@@ -94,6 +95,15 @@ void expect_same(const vm::Scenario& a, const vm::Scenario& b) {
   EXPECT_EQ(pa.backup_backend, pb.backup_backend);
   EXPECT_EQ(pa.max_attempts, pb.max_attempts);
   EXPECT_EQ(a.metrics_sample_period, b.metrics_sample_period);
+  ASSERT_EQ(a.faults.size(), b.faults.size());
+  for (std::size_t k = 0; k < a.faults.size(); ++k) {
+    EXPECT_EQ(a.faults[k].kind, b.faults[k].kind) << k;
+    EXPECT_EQ(a.faults[k].from, b.faults[k].from) << k;
+    EXPECT_EQ(a.faults[k].to, b.faults[k].to) << k;
+    EXPECT_EQ(a.faults[k].uav, b.faults[k].uav) << k;
+    EXPECT_EQ(a.faults[k].sender, b.faults[k].sender) << k;
+    EXPECT_EQ(a.faults[k].delay, b.faults[k].delay) << k;
+  }
 }
 
 /// A valid scenario file with every section, for the bad-input cases to edit.
@@ -243,6 +253,25 @@ TEST(IoScenario, JsonRoundTripIsExact) {
   c.time = 50.0;
   c.turn_rate = 0.05;
   s.target.commands.push_back(c);
+  vt::Command jump;  // and a jump
+  jump.time = 60.0;
+  jump.jump = Eigen::Vector2d(-3.5, 0.1);
+  s.target.commands.push_back(jump);
+  auto fault = [](vm::Fault::Kind kind, double from, double to, int uav, int sender, double delay) {
+    vm::Fault f;
+    f.kind = kind;
+    f.from = from;
+    f.to = to;
+    f.uav = uav;
+    f.sender = sender;
+    f.delay = delay;
+    return f;
+  };
+  s.faults = {fault(vm::Fault::Kind::kSolverFailure, 40, 41, 1, -1, 0.0),
+              fault(vm::Fault::Kind::kSolverTimeout, 0, 0, 2, -1, 0.0),
+              fault(vm::Fault::Kind::kMeasurementLoss, 60, 70.5, -1, -1, 0.0),
+              fault(vm::Fault::Kind::kMeasurementDelay, 80, 90, -1, -1, 2.5),
+              fault(vm::Fault::Kind::kBroadcastLoss, 10, 120, 0, 2, 0.0)};
   s.target.random.enabled = true;
   s.target.random.mean_interval = 7.25;
   s.target.random.speed_max = 2.5;
@@ -328,8 +357,40 @@ TEST(IoScenarioErrors, WrongType) {
   expect_mentions(error_of(edited("planner: {degree: 10, pieces: 4}", "planner: {backend: ipopt}")),
                   {"planner.backend", "'ipopt'", "interior-point or slsqp"});
   expect_mentions(error_of(edited("commands: [{t: 1, speed: 3}]", "commands: [{t: 1}]")),
-                  {"target.commands[0]", "at least one of speed, turn_rate or heading"});
+                  {"target.commands[0]", "at least one of speed, turn_rate, heading or jump"});
   expect_mentions(error_of(edited("seed: 7", "seed: 7\nseed: 8")), {"seed", "twice"});
+}
+
+TEST(IoScenarioErrors, Faults) {
+  const auto with = [](const std::string& faults) {
+    return error_of(edited("seed: 7\n", "seed: 7\nfaults:\n" + faults));
+  };
+  EXPECT_NO_THROW(
+      io::parse_scenario(edited("seed: 7\n",
+                                "seed: 7\nfaults:\n  - {kind: broadcast_loss, uav: 1, sender: 0, "
+                                "from: 0, to: 50}\n  - {kind: measurement_delay, from: 5, to: 9, "
+                                "delay: 1}\n"),
+                         "faults.yaml"));
+  expect_mentions(with("  - {kind: solver_crash, uav: 0, from: 0, to: 1}\n"),
+                  {"faults[0].kind", "'solver_crash'", "solver_failure", "broadcast_loss"});
+  expect_mentions(with("  - {kind: solver_failure, uav: 2, from: 0, to: 1}\n"),
+                  {"faults[0].uav = 2", "0 to 1"});
+  expect_mentions(with("  - {kind: solver_failure, from: 0, to: 1}\n"),
+                  {"faults[0].uav = -1", "0 to 1"});
+  expect_mentions(with("  - {kind: broadcast_loss, uav: 1, sender: 1, from: 0, to: 1}\n"),
+                  {"faults[0].sender = 1", "another UAV"});
+  expect_mentions(with("  - {kind: measurement_delay, from: 0, to: 1}\n"),
+                  {"faults[0].delay = 0", "> 0"});
+  expect_mentions(with("  - {kind: measurement_loss, from: 5, to: 1}\n"),
+                  {"faults[0].to = 1", ">= faults[0].from = 5"});
+  expect_mentions(with("  - {kind: measurement_loss, to: 1}\n"), {"faults[0].from", "missing"});
+  expect_mentions(with("  - {kind: measurement_loss, from: 0, to: 1, sendr: 0}\n"),
+                  {"faults[0].sendr", "did you mean 'sender'"});
+  expect_mentions(error_of(edited("seed: 7\n", "seed: 7\nfaults: {kind: x}\n")),
+                  {"faults", "expected a list of faults"});
+  expect_mentions(
+      error_of(edited("commands: [{t: 1, speed: 3}]", "commands: [{t: 1, jump: [1, .nan]}]")),
+      {"target.commands[0].jump", "finite"});
 }
 
 TEST(IoScenarioErrors, NonFiniteNumbers) {

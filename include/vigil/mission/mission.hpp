@@ -127,6 +127,10 @@ struct Metrics {
   int violations = 0;                ///< flown pieces whose audit fails (must be 0)
   bool all_certified = false;        ///< every flown piece passed its audit
   int plans = 0, replans = 0, fallbacks = 0, solves = 0;
+  /// Broadcast-loss faults: replans forced because a UAV heard a piece, planned without its own
+  /// latest broadcast, that could come closer than D_s to its plan; and those of them that found
+  /// no certified plan (the conflict then stays, and the audit reports it).
+  int conflicts = 0, unresolved_conflicts = 0;
   Summary solve_time{0, 0, 0, 0};   ///< s, per solver run
   double planning_wall_time = 0.0;  ///< s, all planner calls
   double wall_time = 0.0;           ///< s, the whole simulation

@@ -44,6 +44,36 @@ struct MonitoringOptions {
   std::optional<double> end_clearance;
 };
 
+/// An injected fault (hardening tests, what-if studies). Each is active on [from, to] (s).
+///  - kSolverFailure / kSolverTimeout: every plan of `uav` made in [from, to] has its solver runs
+///    of the main attempts fail (reported as a numerical failure, resp. the time limit), so the
+///    planner's fallback chain decides what is flown; the safe piece of that chain still solves.
+///  - kMeasurementLoss: the measurements taken in [from, to] never arrive.
+///  - kMeasurementDelay: the measurements taken in [from, to] arrive `delay` s later.
+///  - kBroadcastLoss: `uav` does not hear what `sender` broadcasts in [from, to]; it keeps
+///    planning against the last trajectory of `sender` it knew. Whoever hears a broadcast that
+///    conflicts with its own plan replans (docs/mission.md).
+/// A target that jumps is a target command (target::Command::jump), since the truth must be
+/// rebuilt from the scenario by `vigil check`.
+struct Fault {
+  enum class Kind {
+    kSolverFailure,
+    kSolverTimeout,
+    kMeasurementLoss,
+    kMeasurementDelay,
+    kBroadcastLoss
+  };
+  Kind kind = Kind::kSolverFailure;
+  double from = 0.0, to = 0.0;  ///< s, 0 <= from <= to
+  int uav = -1;        ///< solver faults: whose plans; broadcast loss: who does not hear (0-based)
+  int sender = -1;     ///< broadcast loss: whose broadcasts are lost (0-based, != uav)
+  double delay = 0.0;  ///< measurement delay, s (> 0)
+
+  /// Whether the fault is active at t.
+  bool active(double t) const { return t >= from && t <= to; }
+};
+const char* to_string(Fault::Kind k);
+
 struct Scenario {
   /// Every member at its documented default (out of line: GCC 12 fails on the NSDMI form).
   Scenario();
@@ -66,6 +96,8 @@ struct Scenario {
   /// Step of the sampled mission metrics (view fraction, line-of-sight error), s (> 0). The
   /// safety metrics are certified, not sampled. Default 0.01 s.
   double metrics_sample_period = 0.01;
+  /// Injected faults (none by default).
+  std::vector<Fault> faults;
 
   /// Empty when the scenario can be run; otherwise a message naming the key (as in the YAML
   /// file, e.g. "uav.limits.speed_min"), its value and what is allowed. Includes the schedule

@@ -118,6 +118,13 @@ class Planner {
                              const std::optional<Curve2d>& warm_start = {},
                              const std::optional<Curve2d>& previous = {});
 
+  /// Fault injection (simulations and hardening tests): in the next plan only, every solver run of
+  /// the main attempts ends with `status` and no usable point, as if the back end had failed
+  /// (e.g. kNumericalFailure) or run out of time (kTimeLimit); nothing is solved. The safe piece
+  /// of the fallback chain still solves, so the plan ends in a certified fallback (or kNoSafePlan
+  /// when none certifies), exactly as after a real failure.
+  void inject_failure(solver::Status status);
+
  private:
   struct Impl;
   PlannerOptions options_;

@@ -42,6 +42,9 @@ struct Command {
   std::optional<double> speed;
   std::optional<double> turn_rate;
   std::optional<double> heading;
+  /// Instantaneous displacement of the target, m (a fault: sensors or tracking jump; the Dubins
+  /// car itself cannot do it). Applied before speed, turn rate and heading.
+  std::optional<Eigen::Vector2d> jump;
 };
 
 /// Seeded random manoeuvres, added to the explicit commands: at exponentially distributed
