@@ -84,6 +84,15 @@ std::optional<std::string> Scenario::validate() const {
   if (m.end_clearance && (!std::isfinite(*m.end_clearance) || !(*m.end_clearance >= 0.0)))
     return "monitoring.end_clearance = " + num(*m.end_clearance) + " m must be finite and >= 0";
   if (auto why = target.validate("target.")) return why;
+  for (size_t i = 0; i < uavs.size(); ++i) {
+    const double d = (uavs[i].position - target.initial.position).norm();
+    if (!(d > m.no_fly_radius))
+      return "uav.initial[" + std::to_string(i) + "].position = " + point(uavs[i].position) +
+             " is " + num(d) + " m from the target's initial position " +
+             point(target.initial.position) +
+             "; a UAV must start outside the no-fly zone (monitoring.no_fly_radius = " +
+             num(m.no_fly_radius) + " m)";
+  }
   if (auto why = measurement.validate("target.measurement.")) return why;
   if (auto why = prediction.validate("target.prediction.")) return why;
   if (auto why = planner.validate()) {
@@ -167,6 +176,17 @@ std::optional<std::string> check_schedule(const Scenario& s) {
              "speed_max * t = " + num(vmax * ti) +
              " m by then; increase monitoring.first_start or move the UAV";
   }
+  // A monitoring UAV faces the target, so it cannot end its window farther from it than the outer
+  // circle; the end clearance (docs/mission.md) must therefore lie inside the circle.
+  const double w = s.limits.turn_rate_max;
+  const double clearance = m.end_clearance.value_or(m.no_fly_radius + m.monitoring_speed / w +
+                                                    vt * 3.141592653589793 / w);
+  if (!(clearance < m.outer_radius))
+    return "monitoring.outer_radius = " + num(m.outer_radius) +
+           " m must exceed the end clearance of a monitoring piece, " + num(clearance) +
+           " m (monitoring.end_clearance, or by default monitoring.no_fly_radius + "
+           "monitoring_speed / turn_rate_max + target speed * pi / turn_rate_max): a monitoring "
+           "UAV faces the target and cannot end its window farther from it than where it began";
   // Between windows: (m − 1) T_Δ to get from inside the circle (where a window ends, at worst
   // next to the no-fly zone) back out to it while the target moves on.
   const double gap = (uavs - 1) * m.window;

@@ -39,6 +39,18 @@ CertificateSpec certificate_spec(const problems::Limits& limits, const Curve2d& 
   return c;
 }
 
+/// Whether a candidate keeps the UAV's own limits (speed, turn rate), whatever its clearances.
+bool dynamics_hold(const Certificate& c) {
+  if (c.checks.empty()) return false;
+  for (const auto& k : c.checks) {
+    const bool dynamics = k.kind == problems::ConstraintKind::kSpeedMin ||
+                          k.kind == problems::ConstraintKind::kSpeedMax ||
+                          k.kind == problems::ConstraintKind::kTurnRate;
+    if (dynamics && k.verdict != bernstein::Verdict::kSatisfied) return false;
+  }
+  return true;
+}
+
 /// Candidate ordering when nothing certifies: the one whose tightest check fails least.
 double badness(const Certificate& c) {
   const auto* t = c.tightest();
@@ -285,6 +297,31 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
       }
       if (!best || badness(c.certificate) < badness(best->certificate)) best = std::move(c);
     }
+  }
+  // Nothing certifies. What is flown must at least be flyable: within the UAV's own speed and
+  // turn-rate limits, even where a clearance is lost (reported). When the least-bad candidate is
+  // not, the safe piece is solved with the clearances (no-fly radius, separation) halved, then
+  // without them, and the first that keeps the limits is flown instead.
+  int attempt = options.max_attempts + static_cast<int>(safe.alternative_guesses().size()) + 1;
+  for (const double factor : {0.5, 0.0}) {
+    if (best && dynamics_hold(best->certificate)) break;
+    problems::Limits reduced = limits;
+    reduced.separation_min = factor * limits.separation_min;
+    const MonitoringSpec relaxed_spec =
+        safe_spec(start, tf, target, factor * no_fly_radius, reduced,
+                  factor > 0.0 ? others : std::vector<problems::Broadcast>{});
+    TrajectoryProblem fp = problems::make_monitoring_problem(relaxed_spec, options.formulation);
+    if (!fp.start_violations().empty()) continue;
+    Candidate c = run(fp, fp.initial_guess(), safe_cspec, attempt++, true, 0.0, out);
+    if (out.solves.back().certified) {  // the full clearances hold after all
+      out.status = PlanStatus::kFallbackSafe;
+      out.trajectory = std::move(c.trajectory);
+      out.certificate = std::move(c.certificate);
+      out.cost = c.cost;
+      out.message += "no certified " + what + "; flying a certified safe piece";
+      return;
+    }
+    if (dynamics_hold(c.certificate)) best = std::move(c);
   }
   out.status = PlanStatus::kNoSafePlan;
   if (relaxed) out.message += "the start state breaks a clearance; ";
