@@ -4,7 +4,9 @@
 // the back ends, not the fallback chain.
 //
 //   vigil_bench_planner [--cases N] [--seed S] [--backend ipm|slsqp|all] [--pieces K]
-//                       [--degree N] [--worst K]   (--worst: list the K slowest single solves)
+//                       [--degree N] [--worst K] [--planner-iterations N]
+// --worst: list the K slowest single solves; --planner-iterations: the planner rows' iteration
+// limit per solver run.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -126,6 +128,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 2026;
   std::string which = "all";
   int worst = 0;
+  int planner_iterations = 0;  // 0: the solver's default
   vp::FormulationOptions formulation;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--cases") && i + 1 < argc)
@@ -136,6 +139,8 @@ int main(int argc, char** argv) {
       which = argv[++i];
     else if (!std::strcmp(argv[i], "--worst") && i + 1 < argc)
       worst = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--planner-iterations") && i + 1 < argc)
+      planner_iterations = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--pieces") && i + 1 < argc)
       formulation.pieces = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--degree") && i + 1 < argc)
@@ -143,7 +148,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: %s [--cases N] [--seed S] [--backend ipm|slsqp|all] [--pieces K] "
-                   "[--degree N] [--worst K]\n",
+                   "[--degree N] [--worst K] [--planner-iterations N]\n",
                    argv[0]);
       return 2;
     }
@@ -208,6 +213,7 @@ int main(int argc, char** argv) {
     int unsafe_f = 0, unsafe_m = 0;
     vigil::planner::PlannerOptions po;
     po.formulation = formulation;
+    if (planner_iterations > 0) po.solver.max_iterations = planner_iterations;
     vigil::planner::Planner planner(po);
     std::mt19937_64 rng(seed);
     auto record = [](const vigil::planner::PlanResult& r, Row& row, int& unsafe) {
