@@ -16,18 +16,6 @@ using Kind = vm::Fault::Kind;
 
 namespace {
 
-vm::Fault fault(Kind kind, double from, double to, int uav = -1, int sender = -1,
-                double delay = 0.0) {
-  vm::Fault f;
-  f.kind = kind;
-  f.from = from;
-  f.to = to;
-  f.uav = uav;
-  f.sender = sender;
-  f.delay = delay;
-  return f;
-}
-
 /// Whether every number of the flown mission is finite.
 bool finite(const vm::MissionResult& r) {
   for (const auto& u : r.uavs)
@@ -99,7 +87,8 @@ double view_fraction(const vm::MissionResult& r, double a, double b) {
 TEST(Faults, SolverFailureOfAMonitoringPlanFliesACertifiedFallbackAndTheMissionRecovers) {
   vm::Scenario s = vm::paper_scenario(2);
   s.name = "solver failure";
-  s.faults.push_back(fault(Kind::kSolverFailure, 40.0, 40.5, 1));  // UAV 1's window 40–50 s
+  s.faults.push_back(vm::Fault{
+      .kind = Kind::kSolverFailure, .from = 40.0, .to = 40.5, .uav = 1});  // UAV 1's window 40–50 s
   const vm::MissionResult r = run_safely(s);
   // The piece UAV 1 planned at 40 s is the safe piece of the fallback chain, certified.
   const auto& u1 = r.uavs[1];
@@ -133,7 +122,7 @@ TEST(Faults, SolverFailureOfAMonitoringPlanFliesACertifiedFallbackAndTheMissionR
 TEST(Faults, SolverTimeoutOfTheFirstFlightIsSurvivedAndLaterWindowsAreMonitored) {
   vm::Scenario s = vm::paper_scenario(1);  // static target: no replanning rescues the flight
   s.name = "solver timeout";
-  s.faults.push_back(fault(Kind::kSolverTimeout, 0.0, 0.0, 2));
+  s.faults.push_back(vm::Fault{.kind = Kind::kSolverTimeout, .from = 0.0, .to = 0.0, .uav = 2});
   const vm::MissionResult r = run_safely(s);
   ASSERT_FALSE(r.uavs[2].empty());
   EXPECT_EQ(r.uavs[2].front().kind, vm::PieceKind::kFallback);
@@ -155,8 +144,9 @@ TEST(Faults, LostAndLateMeasurementsDelayTheReplanButNothingUnsafeIsFlown) {
   turn.time = 62.0;
   turn.heading = 1.5707963267948966;
   s.target.commands.push_back(turn);
-  s.faults.push_back(fault(Kind::kMeasurementLoss, 60.0, 75.0));
-  s.faults.push_back(fault(Kind::kMeasurementDelay, 80.0, 90.0, -1, -1, 3.0));
+  s.faults.push_back(vm::Fault{.kind = Kind::kMeasurementLoss, .from = 60.0, .to = 75.0});
+  s.faults.push_back(
+      vm::Fault{.kind = Kind::kMeasurementDelay, .from = 80.0, .to = 90.0, .delay = 3.0});
   const vm::MissionResult r = run_safely(s);
   for (const vt::Measurement& m : r.measurements) {
     EXPECT_FALSE(m.state.time >= 60.0 && m.state.time <= 75.0) << m.state.time;
@@ -201,9 +191,12 @@ TEST(Faults, UavsThatDoNotHearOthersStaySafeInThePaperScenarios) {
       vm::Scenario s = vm::paper_scenario(n);
       s.seed = seed;
       s.name = "broadcast loss, scenario " + std::to_string(n) + " seed " + std::to_string(seed);
-      s.faults.push_back(fault(Kind::kBroadcastLoss, 0.0, 120.0, 0, 1));
-      s.faults.push_back(fault(Kind::kBroadcastLoss, 0.0, 120.0, 0, 2));
-      s.faults.push_back(fault(Kind::kBroadcastLoss, 20.0, 90.0, 1, 2));
+      s.faults.push_back(
+          vm::Fault{.kind = Kind::kBroadcastLoss, .from = 0.0, .to = 120.0, .uav = 0, .sender = 1});
+      s.faults.push_back(
+          vm::Fault{.kind = Kind::kBroadcastLoss, .from = 0.0, .to = 120.0, .uav = 0, .sender = 2});
+      s.faults.push_back(
+          vm::Fault{.kind = Kind::kBroadcastLoss, .from = 20.0, .to = 90.0, .uav = 1, .sender = 2});
       const vm::MissionResult r = run_safely(s);
       EXPECT_GE(r.metrics.coverage, 1.0 - 1e-12) << s.name;
       EXPECT_EQ(r.metrics.unresolved_conflicts, 0) << s.name;
@@ -222,9 +215,12 @@ TEST(Faults, ConflictsFromMissedBroadcastsAreResolvedByTheUavThatHeardOrReported
       s.limits.separation_min = 15.0;
       s.uavs[1].position.y() = 40.0;
       s.uavs[2].position.y() = 80.0;
-      s.faults.push_back(fault(Kind::kBroadcastLoss, 0.0, 120.0, 0, 1));
-      s.faults.push_back(fault(Kind::kBroadcastLoss, 0.0, 120.0, 0, 2));
-      s.faults.push_back(fault(Kind::kBroadcastLoss, 0.0, 120.0, 1, 2));
+      s.faults.push_back(
+          vm::Fault{.kind = Kind::kBroadcastLoss, .from = 0.0, .to = 120.0, .uav = 0, .sender = 1});
+      s.faults.push_back(
+          vm::Fault{.kind = Kind::kBroadcastLoss, .from = 0.0, .to = 120.0, .uav = 0, .sender = 2});
+      s.faults.push_back(
+          vm::Fault{.kind = Kind::kBroadcastLoss, .from = 0.0, .to = 120.0, .uav = 1, .sender = 2});
       const vm::MissionResult r = vm::run_mission(s);
       const vt::TargetMotion motion(s.target, s.duration, s.seed);
       const vm::Audit a = vm::audit(r, motion);

@@ -257,21 +257,13 @@ TEST(IoScenario, JsonRoundTripIsExact) {
   jump.time = 60.0;
   jump.jump = Eigen::Vector2d(-3.5, 0.1);
   s.target.commands.push_back(jump);
-  auto fault = [](vm::Fault::Kind kind, double from, double to, int uav, int sender, double delay) {
-    vm::Fault f;
-    f.kind = kind;
-    f.from = from;
-    f.to = to;
-    f.uav = uav;
-    f.sender = sender;
-    f.delay = delay;
-    return f;
-  };
-  s.faults = {fault(vm::Fault::Kind::kSolverFailure, 40, 41, 1, -1, 0.0),
-              fault(vm::Fault::Kind::kSolverTimeout, 0, 0, 2, -1, 0.0),
-              fault(vm::Fault::Kind::kMeasurementLoss, 60, 70.5, -1, -1, 0.0),
-              fault(vm::Fault::Kind::kMeasurementDelay, 80, 90, -1, -1, 2.5),
-              fault(vm::Fault::Kind::kBroadcastLoss, 10, 120, 0, 2, 0.0)};
+  s.faults = {
+      vm::Fault{.kind = vm::Fault::Kind::kSolverFailure, .from = 40, .to = 41, .uav = 1},
+      vm::Fault{.kind = vm::Fault::Kind::kSolverTimeout, .from = 0, .to = 0, .uav = 2},
+      vm::Fault{.kind = vm::Fault::Kind::kMeasurementLoss, .from = 60, .to = 70.5},
+      vm::Fault{.kind = vm::Fault::Kind::kMeasurementDelay, .from = 80, .to = 90, .delay = 2.5},
+      vm::Fault{
+          .kind = vm::Fault::Kind::kBroadcastLoss, .from = 10, .to = 120, .uav = 0, .sender = 2}};
   s.target.random.enabled = true;
   s.target.random.mean_interval = 7.25;
   s.target.random.speed_max = 2.5;
