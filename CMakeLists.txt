@@ -65,6 +65,37 @@ if(NLopt_FOUND)
 endif()
 set_target_properties(vigil PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION})
 
+# ---- the replay page's web files (src/replay) --------------------------------------------------
+# web/replay/* and uPlot (npm, pinned by web/package-lock.json, installed by scripts/install-deps.sh)
+# are compiled into the library as byte arrays, regenerated whenever one of them changes.
+set(VIGIL_UPLOT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules/uplot)
+set(VIGIL_WEB_FILES
+  page_html=${CMAKE_CURRENT_SOURCE_DIR}/web/replay/replay.html
+  page_css=${CMAKE_CURRENT_SOURCE_DIR}/web/replay/replay.css
+  page_js=${CMAKE_CURRENT_SOURCE_DIR}/web/replay/replay.js
+  uplot_js=${VIGIL_UPLOT_DIR}/dist/uPlot.iife.min.js
+  uplot_css=${VIGIL_UPLOT_DIR}/dist/uPlot.min.css
+  uplot_licence=${VIGIL_UPLOT_DIR}/LICENSE)
+set(VIGIL_WEB_PATHS ${VIGIL_WEB_FILES})
+list(TRANSFORM VIGIL_WEB_PATHS REPLACE "^[a-z_]+=" "")
+foreach(f IN LISTS VIGIL_WEB_PATHS)
+  if(NOT EXISTS ${f})
+    message(FATAL_ERROR "${f} not found: the replay page embeds uPlot from web/node_modules; "
+      "run scripts/install-deps.sh (it runs 'npm ci' in web/)")
+  endif()
+endforeach()
+set(VIGIL_WEB_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/replay_assets.cpp)
+list(JOIN VIGIL_WEB_FILES "|" VIGIL_WEB_ARG)
+add_custom_command(OUTPUT ${VIGIL_WEB_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${VIGIL_WEB_CPP} -DNAMESPACE=vigil::replay::assets
+    -DHEADER=${CMAKE_CURRENT_SOURCE_DIR}/src/replay/assets.hpp "-DFILES=${VIGIL_WEB_ARG}"
+    -DTEMPLATES=page_html
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_web.cmake
+  DEPENDS ${VIGIL_WEB_PATHS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_web.cmake
+  COMMENT "Embedding the replay page's web files"
+  VERBATIM)
+target_sources(vigil PRIVATE ${VIGIL_WEB_CPP})
+
 # ---- the command-line tool ---------------------------------------------------------------------
 add_executable(vigil_cli apps/vigil/main.cpp)
 set_target_properties(vigil_cli PROPERTIES OUTPUT_NAME vigil)
