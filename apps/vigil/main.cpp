@@ -1,6 +1,6 @@
 // vigil — the command-line tool: run a scenario file, check a mission.json.
 //
-//   vigil run SCENARIO.yaml --out DIR [--quiet] [--reproducible]
+//   vigil run SCENARIO.yaml --out DIR [--quiet] [--reproducible] [--no-replay]
 //   vigil check DIR/mission.json
 //
 // Exit codes: 0 success (every flown piece certified / the audit holds), 1 the mission ran (or the
@@ -21,6 +21,7 @@
 
 #include "vigil/io/io.hpp"
 #include "vigil/mission/mission.hpp"
+#include "vigil/replay/replay.hpp"
 
 namespace {
 
@@ -41,6 +42,7 @@ struct RunOptions {
   std::string out;
   bool quiet = false;
   bool reproducible = false;
+  bool no_replay = false;  ///< do not write DIR/replay.html
 };
 
 /// Why `dir` cannot become the output directory, or empty. Checked before the mission runs, so a
@@ -189,15 +191,24 @@ int run(const RunOptions& o) {
   try {
     const std::string json = vigil::io::mission_json(written);
     const std::string csv = vigil::io::samples_csv(written);
+    std::string page;  // the replay (docs/replay.md); it embeds no wall-clock field
+    if (!o.no_replay) {
+      const vigil::target::TargetMotion motion(scenario.target, scenario.duration, scenario.seed);
+      page = vigil::replay::html(written, motion);
+    }
     fs::create_directories(dir);
     vigil::io::write_atomically(dir / "mission.json", json);
     vigil::io::write_atomically(dir / "samples.csv", csv);
+    if (!o.no_replay) vigil::io::write_atomically(dir / "replay.html", page);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vigil: cannot write the results: %s\n", e.what());
     return kBadInput;
   }
-  if (!o.quiet)
-    std::printf("wrote %s and %s\n", (dir / "mission.json").c_str(), (dir / "samples.csv").c_str());
+  if (!o.quiet) {
+    std::printf("wrote %s, %s", (dir / "mission.json").c_str(), (dir / "samples.csv").c_str());
+    if (!o.no_replay) std::printf(", %s", (dir / "replay.html").c_str());
+    std::printf("\n");
+  }
   return result.metrics.all_certified ? kOk : kNotCertified;
 }
 
@@ -277,21 +288,23 @@ int main(int argc, char** argv) {
   RunOptions ro;
   CLI::App* run_cmd = app.add_subcommand(
       "run",
-      "Plan and simulate the mission of a scenario file; write DIR/mission.json and "
-      "DIR/samples.csv");
+      "Plan and simulate the mission of a scenario file; write DIR/mission.json, "
+      "DIR/samples.csv and DIR/replay.html");
   run_cmd->add_option("scenario", ro.scenario, "Scenario file (YAML, docs/scenario.md)")
       ->required()
       ->type_name("SCENARIO.yaml");
   run_cmd
       ->add_option("--out,-o", ro.out,
-                   "Output directory, created once the mission has run; mission.json and "
-                   "samples.csv in it are replaced atomically")
+                   "Output directory, created once the mission has run; mission.json, "
+                   "samples.csv and replay.html in it are replaced atomically")
       ->required()
       ->type_name("DIR");
   run_cmd->add_flag("--quiet,-q", ro.quiet, "No progress and no summary (errors only)");
   run_cmd->add_flag("--reproducible", ro.reproducible,
                     "Write every wall-clock field (solve times, wall times) as 0, so that the "
                     "same scenario and seed give a byte-identical mission.json");
+  run_cmd->add_flag("--no-replay", ro.no_replay,
+                    "Do not write DIR/replay.html (the interactive replay, docs/replay.md)");
   run_cmd->footer(
       "Exit codes: 0 every flown piece certified; 1 something did not certify (or the\n"
       "simulation failed); 2 bad scenario or options, --out cannot be written (nothing is\n"
