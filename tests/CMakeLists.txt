@@ -9,6 +9,8 @@ file(GLOB VIGIL_TEST_SOURCES CONFIGURE_DEPENDS
 add_executable(vigil_tests ${VIGIL_TEST_SOURCES})
 target_include_directories(vigil_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vigil_tests PRIVATE vigil::vigil GTest::gtest_main vigil_build_flags)
+# test_replay.cpp parses the replay page's embedded JSON back.
+target_link_libraries(vigil_tests PRIVATE nlohmann_json::nlohmann_json)
 # Tests that read the repository's files (examples/scenarios) find them here.
 target_compile_definitions(vigil_tests PRIVATE VIGIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(vigil_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
