@@ -231,7 +231,7 @@
       const u = new uPlot({
         width, height: 130,
         scales: { x: { time: false, range: [0, T] } },
-        axes: [{ size: 28 }, { size: 52 }],
+        axes: [{ size: 28 }, { size: 52, space: 22 }],
         cursor: { y: false, sync: { key: 'vigil' }, drag: { x: false, y: false }, points: { size: 6 } },
         legend: { live: true },
         series: [{ label: 't (s)', value: (s, v) => (v == null ? '–' : v.toFixed(2)) }, ...spec.series],
@@ -290,12 +290,18 @@
     }
     for (const r of target) add(r[1], r[2]);
     if (!finite(x0)) { x0 = -10; x1 = 10; y0 = -10; y1 = 10; }
-    const pad = M.no_fly_radius + 8;
+    const pad = 0.2 * M.outer_radius;
     x0 -= pad; x1 += pad; y0 -= pad; y1 += pad;
     [cssW, cssH] = resizeCanvas(canvas);
     view.cx = (x0 + x1) / 2;
     view.cy = (y0 + y1) / 2;
     view.scale = Math.min(cssW / (x1 - x0), cssH / (y1 - y0));
+  }
+
+  /// Follow mode: the target at the centre, its outer circle filling most of the map.
+  function followZoom() {
+    [cssW, cssH] = resizeCanvas(canvas);
+    view.scale = Math.min(cssW, cssH) / (2.6 * M.outer_radius);
   }
 
   function niceStep(minPixels) {
@@ -504,6 +510,7 @@
 
   function drawMap(snap) {
     [cssW, cssH] = resizeCanvas(canvas);
+    if (followInput.checked) { view.cx = snap.target.x; view.cy = snap.target.y; }
     ctx.clearRect(0, 0, cssW, cssH);
     drawGrid();
     drawTarget(snap, snap.t);
@@ -519,7 +526,8 @@
     canvas.classList.add('dragging');
   });
   canvas.addEventListener('pointermove', (e) => {
-    if (!drag) return;
+    if (!drag || Math.abs(e.clientX - drag.x) + Math.abs(e.clientY - drag.y) < 3) return;
+    followInput.checked = false; // panning leaves the follow mode
     view.cx = drag.cx - (e.clientX - drag.x) / view.scale;
     view.cy = drag.cy + (e.clientY - drag.y) / view.scale;
     render();
@@ -537,7 +545,7 @@
     view.cy = wy + (py - cssH / 2) / view.scale;
     render();
   }, { passive: false });
-  canvas.addEventListener('dblclick', () => { fit(); render(); });
+  canvas.addEventListener('dblclick', () => { followInput.checked = false; fit(); render(); });
 
   // ---- timeline: what each UAV flies, replans, the current time --------------------------------
 
@@ -576,7 +584,10 @@
     tctx.fillStyle = '#8a9099';
     tctx.font = '9px system-ui, sans-serif';
     tctx.textBaseline = 'bottom';
-    for (let t = 0; t <= T + EPS; t += step) tctx.fillText(String(+t.toFixed(3)), tx(t) - 4, h);
+    for (let t = 0; t <= T + EPS; t += step) {
+      const label = String(+t.toFixed(3)), lw = tctx.measureText(label).width;
+      tctx.fillText(label, Math.min(w - lw, Math.max(0, tx(t) - lw / 2)), h);
+    }
     // The current time.
     tctx.strokeStyle = '#111';
     tctx.lineWidth = 2;
@@ -674,7 +685,7 @@
 
   let time = 0, playing = false, speed = 5, frames = 0, lastWall = null;
   const slider = byId('slider'), timeInput = byId('time-input'), playButton = byId('play');
-  const speedSelect = byId('speed'), trailSelect = byId('trail');
+  const speedSelect = byId('speed'), trailSelect = byId('trail'), followInput = byId('follow');
   slider.max = String(T);
   timeInput.max = String(T);
   function trailLength() { return trailSelect.value === 'all' ? Infinity : Number(trailSelect.value); }
@@ -706,7 +717,8 @@
   playButton.addEventListener('click', () => setPlaying(!playing));
   speedSelect.addEventListener('change', () => { speed = Number(speedSelect.value); render(); });
   trailSelect.addEventListener('change', () => render());
-  byId('fit').addEventListener('click', () => { fit(); render(); });
+  byId('fit').addEventListener('click', () => { followInput.checked = false; fit(); render(); });
+  followInput.addEventListener('change', () => { if (followInput.checked) followZoom(); else fit(); render(); });
   document.addEventListener('keydown', (e) => {
     if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
     if (e.key === ' ') { e.preventDefault(); setPlaying(!playing); }
@@ -756,7 +768,7 @@
 
   window.vigilReplay = { ready: false, seek, play: () => setPlaying(true), pause: () => setPlaying(false) };
 
-  // URL parameters: ?t=50&play=0&speed=10&trail=30
+  // URL parameters: ?t=50&play=0&speed=10&trail=30&follow=1
   const params = new URLSearchParams(window.location.search);
   if (params.has('speed') && finite(Number(params.get('speed'))) && Number(params.get('speed')) > 0) {
     speed = Number(params.get('speed'));
@@ -776,6 +788,7 @@
   buildLegend();
   buildEvents();
   fit();
+  if (params.get('follow') === '1') { followInput.checked = true; followZoom(); }
   makePlots();
   render();
   setPlaying(params.get('play') !== '0' && params.get('play') !== 'false');
