@@ -81,14 +81,17 @@ vigil_cli_test(bad_check_missing "-DARGS=check|none/mission.json" -DEXPECT_RC=2
 
 vigil_cli_test(help "-DARGS=--help" -DEXPECT_RC=0 "-DEXPECT_STDOUT=run|check|--version|Exit codes")
 vigil_cli_test(run_help "-DARGS=run|--help" -DEXPECT_RC=0
-  "-DEXPECT_STDOUT=SCENARIO.yaml|--out|--quiet|--reproducible")
+  "-DEXPECT_STDOUT=SCENARIO.yaml|--out|--quiet|--reproducible|--no-replay")
 vigil_cli_test(check_help "-DARGS=check|--help" -DEXPECT_RC=0 "-DEXPECT_STDOUT=mission.json")
 vigil_cli_test(version "-DARGS=--version" -DEXPECT_RC=0 "-DEXPECT_STDOUT=vigil 0.1.0")
 
 # The paper's Scenario 2 end to end: run, then check what it wrote.
 vigil_cli_test(run_scenario2 "-DARGS=run|${VIGIL_SCENARIO2}|--out|out" -DEXPECT_RC=0
-  "-DEXPECT_STDOUT=coverage|min separation" "-DPRESENT=out/mission.json|out/samples.csv")
+  "-DEXPECT_STDOUT=coverage|min separation|replay.html"
+  "-DPRESENT=out/mission.json|out/samples.csv|out/replay.html")
 set_tests_properties(cli_run_scenario2 PROPERTIES FIXTURES_SETUP vigil_scenario2_run TIMEOUT 600)
+vigil_cli_test(run_no_replay "-DARGS=run|${VIGIL_SCENARIO2}|--out|out|--no-replay" -DEXPECT_RC=0
+  "-DPRESENT=out/mission.json|out/samples.csv" -DABSENT=out/replay.html)
 vigil_cli_test(check_scenario2
   "-DARGS=check|${CMAKE_CURRENT_BINARY_DIR}/cli/run_scenario2/out/mission.json" -DEXPECT_RC=0
   "-DEXPECT_STDOUT=pieces checked|holds")
@@ -106,3 +109,20 @@ add_test(NAME cli_reproducible
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible -DSCENARIO=${VIGIL_SCENARIO2}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproducible.cmake)
 set_tests_properties(cli_reproducible PROPERTIES LABELS cli TIMEOUT 1200)
+
+# ---- the replay page in a real browser ---------------------------------------------------------
+# Flies scenario 2, opens DIR/replay.html in headless Chromium (Debian's, driven by playwright-core
+# from web/node_modules), goes to given times through the URL and the page's controls and compares
+# what the page reports with DIR/samples.csv; screenshots in build/tests/browser/replay/shots.
+# Fails (never skips) when node, Chromium or playwright-core is missing. Not in the sanitizer
+# build: it tests the page's JavaScript, which is the same bytes there, while the C++ that writes
+# the page (replay::html) runs under the sanitizers in test_replay.cpp and cli_run_scenario2.
+if(NOT VIGIL_SANITIZE)
+  add_test(NAME browser_replay
+    COMMAND ${CMAKE_COMMAND} -DVIGIL=$<TARGET_FILE:vigil_cli>
+      -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_test.js
+      -DNODE_MODULES=${PROJECT_SOURCE_DIR}/web/node_modules -DSCENARIO=${VIGIL_SCENARIO2}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/browser/replay
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/browser/run_browser.cmake)
+  set_tests_properties(browser_replay PROPERTIES LABELS browser TIMEOUT 300)
+endif()
