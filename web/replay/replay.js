@@ -469,6 +469,7 @@
 
   function drawUavs(snap) {
     const reach = M.outer_radius * view.scale; // cone drawn out to R_O
+    const labels = [];
     snap.uavs.forEach((s, i) => {
       if (!s) return;
       const X = sx(s.x), Y = sy(s.y), h = -s.heading; // screen y points down
@@ -501,11 +502,30 @@
       ctx.strokeStyle = '#fff';
       ctx.lineWidth = 1.5;
       ctx.stroke();
-      ctx.font = '600 11px system-ui, sans-serif';
-      ctx.fillStyle = c;
-      ctx.textBaseline = 'middle';
-      ctx.fillText('UAV ' + s.id, X + 10, Y + 12);
+      labels.push({ X, Y, c, text: 'UAV ' + s.id });
     });
+    // Labels last, each at the first spot around its marker that no earlier label covers.
+    ctx.font = '600 11px system-ui, sans-serif';
+    ctx.textBaseline = 'middle';
+    const taken = [];
+    for (const l of labels) {
+      const w = ctx.measureText(l.text).width, h = 12;
+      const spots = [[10, 12], [10, -12], [-10 - w, 12], [-10 - w, -12], [10, 26], [-10 - w, 26], [10, -26], [-10 - w, -26]];
+      let [dx, dy] = spots[0];
+      for (const [sx_, sy_] of spots) {
+        const box = [l.X + sx_, l.Y + sy_ - h / 2, w, h];
+        if (!taken.some((b) => box[0] < b[0] + b[2] && b[0] < box[0] + box[2] && box[1] < b[1] + b[3] && b[1] < box[1] + box[3])) {
+          [dx, dy] = [sx_, sy_];
+          break;
+        }
+      }
+      taken.push([l.X + dx, l.Y + dy - h / 2, w, h]);
+      ctx.lineWidth = 3;
+      ctx.strokeStyle = 'rgba(255, 255, 255, 0.85)';
+      ctx.strokeText(l.text, l.X + dx, l.Y + dy);
+      ctx.fillStyle = l.c;
+      ctx.fillText(l.text, l.X + dx, l.Y + dy);
+    }
   }
 
   function drawMap(snap) {
