@@ -20,3 +20,7 @@ target_link_libraries(vigil_bench_planner PRIVATE vigil::vigil vigil_build_flags
 # Whole missions of the paper's scenarios (a table, not Google Benchmark).
 add_executable(vigil_bench_mission bench_mission.cpp)
 target_link_libraries(vigil_bench_mission PRIVATE vigil::vigil vigil_build_flags)
+
+# What writing DIR/replay.html costs vigil run (a table, not Google Benchmark).
+add_executable(vigil_bench_replay bench_replay.cpp)
+target_link_libraries(vigil_bench_replay PRIVATE vigil::vigil vigil_build_flags)

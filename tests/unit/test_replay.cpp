@@ -5,11 +5,14 @@
 // The page's JavaScript itself is tested in a real browser: tests/browser/replay_test.js.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "vigil/io/io.hpp"
 #include "vigil/replay/replay.hpp"
@@ -192,4 +195,26 @@ TEST(Replay, OptionsAreValidated) {
   const Json d = Json::parse(vr::data_json(f.result, f.motion, o));
   EXPECT_EQ(d["target"]["samples"].size(), 121u);
   EXPECT_LT(vr::html(f.result, f.motion, o).size(), vr::html(f.result, f.motion).size());
+}
+
+// The budget: figures and replay together add at most 0.5 s to `vigil run` on a 120 s
+// scenario, the replay's share ≲ 50 ms. It takes ≈ 0.7 ms (bench/bench_replay.cpp); the bound
+// leaves room for a loaded machine and the sanitizer build.
+TEST(Replay, IsCheapToBuild) {
+  const Flown& f = scenario2();
+  std::vector<double> ms;
+  for (int k = 0; k < 5; ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string page = vr::html(f.result, f.motion);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                     .count());
+    EXPECT_FALSE(page.empty());
+  }
+  std::sort(ms.begin(), ms.end());
+#ifdef __SANITIZE_ADDRESS__
+  constexpr double kBudget = 250.0;  // ≈ 12 ms per call under AddressSanitizer
+#else
+  constexpr double kBudget = 50.0;
+#endif
+  EXPECT_LT(ms[2], kBudget) << "median of 5 replay::html calls, ms";
 }
