@@ -2,8 +2,8 @@
 // web/replay/replay.html's template.
 #include "vigil/replay/replay.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string_view>

@@ -169,7 +169,7 @@
   const L = D.limits, M = D.monitoring, beta = D.camera_half_angle;
   const histories = (() => {
     const ts = historyTimes();
-    const per = (f) => uavs.map(() => new Array(ts.length).fill(null));
+    const per = () => uavs.map(() => new Array(ts.length).fill(null));
     const speed = per(), turn = per(), dist = per(), los = per();
     const sep = new Array(ts.length).fill(null);
     ts.forEach((t, k) => {
