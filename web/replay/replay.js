@@ -371,7 +371,8 @@
     for (const p of allPieces) {
       if (!p.replan || p.planned_at > t + EPS) continue;
       const end = Math.min(p.tf, p.replacedAt <= t ? p.replacedAt : p.tf);
-      strokePiece(p, Math.max(p.t0, t - trail), end, { colour: HIGHLIGHT, alpha: 0.3, width: 6 });
+      strokePiece(p, Math.max(p.t0, t - trail), Math.min(t, end), { colour: HIGHLIGHT, alpha: 0.35, width: 6 });
+      strokePiece(p, Math.max(p.t0, t), end, { colour: HIGHLIGHT, alpha: 0.15, width: 5 }); // ahead
     }
     for (const p of allPieces) {
       if (p.planned_at > t + EPS) continue; // not planned yet
@@ -408,7 +409,10 @@
         ctx.font = 'bold 12px system-ui, sans-serif';
         ctx.fillStyle = '#8a6400';
         ctx.textBaseline = 'bottom';
-        ctx.fillText('replan UAV ' + uavs[p.uav].id, sx(x) + 10, sy(y) - 10);
+        const text = 'replan UAV ' + uavs[p.uav].id, w = ctx.measureText(text).width;
+        // Left of the replan point, away from where the UAV flies on.
+        ctx.fillText(text, sx(x) - 12 - w, sy(y) - 6);
+        takenLabels.push([sx(x) - 12 - w, sy(y) - 20, w, 14]);
         ctx.globalAlpha = 1;
       }
     }
@@ -507,7 +511,7 @@
     // Labels last, each at the first spot around its marker that no earlier label covers.
     ctx.font = '600 11px system-ui, sans-serif';
     ctx.textBaseline = 'middle';
-    const taken = [];
+    const taken = takenLabels;
     for (const l of labels) {
       const w = ctx.measureText(l.text).width, h = 12;
       const spots = [[10, 12], [10, -12], [-10 - w, 12], [-10 - w, -12], [10, 26], [-10 - w, 26], [10, -26], [-10 - w, -26]];
@@ -528,7 +532,9 @@
     }
   }
 
+  let takenLabels = []; // boxes [x, y, w, h] of the labels drawn in this frame
   function drawMap(snap) {
+    takenLabels = [];
     [cssW, cssH] = resizeCanvas(canvas);
     if (followInput.checked) { view.cx = snap.target.x; view.cy = snap.target.y; }
     ctx.clearRect(0, 0, cssW, cssH);
