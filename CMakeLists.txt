@@ -26,6 +26,10 @@ find_package(NLopt 2.7 QUIET CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
 find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+# Figures (src/plot): cairo draws PNG, SVG and PDF from one drawing code.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)  # PNG encoding (cairo's dependency)
 
 # Flags shared by every target built here (not exported to consumers).
 add_library(vigil_build_flags INTERFACE)
@@ -56,6 +60,9 @@ target_link_libraries(vigil PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:vigil
 # finds it). nlohmann_json is header-only and used only inside src/io, so it stays a build-time
 # dependency.
 target_link_libraries(vigil PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+# cairo and libpng are compiled libraries used only inside src/plot: linked privately, found again by
+# vigilConfig.cmake for consumers of the static library.
+target_link_libraries(vigil PRIVATE PkgConfig::CAIRO PkgConfig::LIBPNG)
 target_compile_features(vigil PUBLIC cxx_std_20)
 if(NLopt_FOUND)
   file(GLOB VIGIL_NLOPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/backends/nlopt/*.cpp)
@@ -69,6 +76,7 @@ set_target_properties(vigil PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PR
 add_executable(vigil_cli apps/vigil/main.cpp)
 set_target_properties(vigil_cli PROPERTIES OUTPUT_NAME vigil)
 target_link_libraries(vigil_cli PRIVATE vigil::vigil CLI11::CLI11 vigil_build_flags)
+target_sources(vigil_cli PRIVATE apps/vigil/figures_cli.cpp)  # vigil render, figure options of run
 
 # ---- install and export ------------------------------------------------------------------------
 install(TARGETS vigil vigil_cli EXPORT vigilTargets

@@ -16,6 +16,9 @@ packages=(
   libyaml-cpp-dev   # scenario files (src/io)
   nlohmann-json3-dev  # mission.json (src/io)
   libcli11-dev      # the command-line tool (apps/vigil)
+  libcairo2-dev     # figures (src/plot): one drawing code for PNG, SVG and PDF
+  libpng-dev        # figures: PNG encoding
+  fonts-dejavu-core # the figures' font (DejaVu Sans)
   clang-format      # formatting check
 )
 
