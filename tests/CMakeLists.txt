@@ -9,6 +9,7 @@ file(GLOB VIGIL_TEST_SOURCES CONFIGURE_DEPENDS
 add_executable(vigil_tests ${VIGIL_TEST_SOURCES})
 target_include_directories(vigil_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vigil_tests PRIVATE vigil::vigil GTest::gtest_main vigil_build_flags)
+target_link_libraries(vigil_tests PRIVATE PkgConfig::CAIRO)  # test_plot_figures decodes PNGs
 # Tests that read the repository's files (examples/scenarios) find them here.
 target_compile_definitions(vigil_tests PRIVATE VIGIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(vigil_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -79,13 +80,14 @@ vigil_cli_test(bad_check_missing "-DARGS=check|none/mission.json" -DEXPECT_RC=2
 
 vigil_cli_test(help "-DARGS=--help" -DEXPECT_RC=0 "-DEXPECT_STDOUT=run|check|--version|Exit codes")
 vigil_cli_test(run_help "-DARGS=run|--help" -DEXPECT_RC=0
-  "-DEXPECT_STDOUT=SCENARIO.yaml|--out|--quiet|--reproducible")
+  "-DEXPECT_STDOUT=SCENARIO.yaml|--out|--quiet|--reproducible|--at|--no-figures")
 vigil_cli_test(check_help "-DARGS=check|--help" -DEXPECT_RC=0 "-DEXPECT_STDOUT=mission.json")
 vigil_cli_test(version "-DARGS=--version" -DEXPECT_RC=0 "-DEXPECT_STDOUT=vigil 0.1.0")
 
 # The paper's Scenario 2 end to end: run, then check what it wrote.
 vigil_cli_test(run_scenario2 "-DARGS=run|${VIGIL_SCENARIO2}|--out|out" -DEXPECT_RC=0
-  "-DEXPECT_STDOUT=coverage|min separation" "-DPRESENT=out/mission.json|out/samples.csv")
+  "-DEXPECT_STDOUT=coverage|min separation|wrote figures"
+  "-DPRESENT=out/mission.json|out/samples.csv|out/map.png|out/map.svg|out/map.pdf|out/histories.png|out/histories.svg|out/histories.pdf")
 set_tests_properties(cli_run_scenario2 PROPERTIES FIXTURES_SETUP vigil_scenario2_run TIMEOUT 600)
 vigil_cli_test(check_scenario2
   "-DARGS=check|${CMAKE_CURRENT_BINARY_DIR}/cli/run_scenario2/out/mission.json" -DEXPECT_RC=0
@@ -104,3 +106,39 @@ add_test(NAME cli_reproducible
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible -DSCENARIO=${VIGIL_SCENARIO2}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproducible.cmake)
 set_tests_properties(cli_reproducible PROPERTIES LABELS cli TIMEOUT 1200)
+
+# ---- figures: vigil render, and the figure options of vigil run --------------------------------
+set(VIGIL_SCENARIO2_MISSION ${CMAKE_CURRENT_BINARY_DIR}/cli/run_scenario2/out/mission.json)
+function(vigil_cli_render_test name)
+  vigil_cli_test(${name} ${ARGN})
+  set_tests_properties(cli_${name} PROPERTIES FIXTURES_REQUIRED vigil_scenario2_run)
+endfunction()
+vigil_cli_render_test(render_scenario2
+  "-DARGS=render|${VIGIL_SCENARIO2_MISSION}|--out|figs|--at|2|--at|50,60|--format|png,svg"
+  -DEXPECT_RC=0 "-DEXPECT_STDOUT=wrote|map_t050.png"
+  "-DPRESENT=figs/map.png|figs/map.svg|figs/map_t002.png|figs/map_t050.svg|figs/map_t060.png|figs/histories.png|figs/histories.svg"
+  -DABSENT=figs/map.pdf)
+vigil_cli_render_test(render_bad_at "-DARGS=render|${VIGIL_SCENARIO2_MISSION}|--out|figs|--at|130"
+  -DEXPECT_RC=2 "-DEXPECT_STDERR=--at 130|[0, 120] s" -DABSENT=figs)
+vigil_cli_render_test(render_bad_at_negative
+  "-DARGS=render|${VIGIL_SCENARIO2_MISSION}|--out|figs|--at|-1" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=--at -1|[0, 120] s" -DABSENT=figs)
+vigil_cli_render_test(render_bad_at_value
+  "-DARGS=render|${VIGIL_SCENARIO2_MISSION}|--out|figs|--at|soon" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=--at|soon" -DABSENT=figs)
+vigil_cli_render_test(render_bad_format
+  "-DARGS=render|${VIGIL_SCENARIO2_MISSION}|--out|figs|--format|png,gif" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=--format|'gif'|png, svg, pdf" -DABSENT=figs)
+vigil_cli_render_test(render_out_is_a_file
+  -DSCENARIO_BASE=${VIGIL_SCENARIO2} "-DARGS=render|${VIGIL_SCENARIO2_MISSION}|--out|scenario.yaml"
+  -DEXPECT_RC=2 "-DEXPECT_STDERR=--out|not a directory")
+vigil_cli_test(render_bad_json -DSCENARIO_BASE=${VIGIL_SCENARIO2} "-DARGS=render|scenario.yaml"
+  -DEXPECT_RC=2 "-DEXPECT_STDERR=scenario.yaml: not valid JSON" -DABSENT=map.png)
+vigil_cli_test(render_missing "-DARGS=render|none/mission.json|--out|figs" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=none/mission.json|cannot read" -DABSENT=figs)
+vigil_cli_test(render_help "-DARGS=render|--help" -DEXPECT_RC=0
+  "-DEXPECT_STDOUT=mission.json|--out|--at|--format")
+vigil_cli_test(run_bad_at "-DARGS=run|${VIGIL_SCENARIO2}|--out|out|--at|121" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=--at 121|[0, 120] s" -DABSENT=out)
+vigil_cli_test(run_no_figures "-DARGS=run|${VIGIL_SCENARIO2}|--out|out|--no-figures|--quiet"
+  -DEXPECT_RC=0 -DPRESENT=out/mission.json -DABSENT=out/map.png)

@@ -1,7 +1,8 @@
 // vigil — the command-line tool: run a scenario file, check a mission.json.
 //
-//   vigil run SCENARIO.yaml --out DIR [--quiet] [--reproducible]
+//   vigil run SCENARIO.yaml --out DIR [--quiet] [--reproducible] [--at T]... [--no-figures]
 //   vigil check DIR/mission.json
+//   vigil render DIR/mission.json [--out DIR2] [--at T]... [--format png,svg,pdf]
 //
 // Exit codes: 0 success (every flown piece certified / the audit holds), 1 the mission ran (or the
 // file was read) but something did not certify, 2 bad input (scenario, mission file, options) or
@@ -19,6 +20,7 @@
 #include <sstream>
 #include <string>
 
+#include "figures_cli.hpp"
 #include "vigil/io/io.hpp"
 #include "vigil/mission/mission.hpp"
 
@@ -41,6 +43,7 @@ struct RunOptions {
   std::string out;
   bool quiet = false;
   bool reproducible = false;
+  vigil::cli::FigureArgs figures;  // --at, --format, --no-figures
 };
 
 /// Why `dir` cannot become the output directory, or empty. Checked before the mission runs, so a
@@ -161,6 +164,13 @@ int run(const RunOptions& o) {
     std::fprintf(stderr, "vigil: %s\n", e.what());
     return kBadInput;
   }
+  vigil::plot::FigureOptions figures;
+  if (!o.figures.none) {
+    if (auto why = vigil::cli::figure_options(o.figures, scenario.duration, figures)) {
+      std::fprintf(stderr, "vigil: %s\n", why->c_str());
+      return kBadInput;
+    }
+  }
   const fs::path dir(o.out);
   if (const std::string why = output_problem(dir); !why.empty()) {
     std::fprintf(stderr, "vigil: --out: %s\n", why.c_str());
@@ -198,6 +208,20 @@ int run(const RunOptions& o) {
   }
   if (!o.quiet)
     std::printf("wrote %s and %s\n", (dir / "mission.json").c_str(), (dir / "samples.csv").c_str());
+  if (!o.figures.none) {
+    try {
+      const vigil::target::TargetMotion motion(scenario.target, scenario.duration, scenario.seed);
+      const auto files = vigil::plot::render_figures(written, motion, figures, dir);
+      if (!o.quiet) {
+        std::printf("wrote figures:");
+        for (const auto& f : files) std::printf(" %s", f.filename().c_str());
+        std::printf("\n");
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "vigil: cannot write the figures: %s\n", e.what());
+      return kBadInput;
+    }
+  }
   return result.metrics.all_certified ? kOk : kNotCertified;
 }
 
@@ -277,8 +301,8 @@ int main(int argc, char** argv) {
   RunOptions ro;
   CLI::App* run_cmd = app.add_subcommand(
       "run",
-      "Plan and simulate the mission of a scenario file; write DIR/mission.json and "
-      "DIR/samples.csv");
+      "Plan and simulate the mission of a scenario file; write DIR/mission.json, "
+      "DIR/samples.csv and the figures (docs/figures.md)");
   run_cmd->add_option("scenario", ro.scenario, "Scenario file (YAML, docs/scenario.md)")
       ->required()
       ->type_name("SCENARIO.yaml");
@@ -292,6 +316,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--reproducible", ro.reproducible,
                     "Write every wall-clock field (solve times, wall times) as 0, so that the "
                     "same scenario and seed give a byte-identical mission.json");
+  vigil::cli::add_figure_options(run_cmd, ro.figures, true);
   run_cmd->footer(
       "Exit codes: 0 every flown piece certified; 1 something did not certify (or the\n"
       "simulation failed); 2 bad scenario or options, --out cannot be written (nothing is\n"
@@ -308,6 +333,9 @@ int main(int argc, char** argv) {
       "Exit codes: 0 the audit holds; 1 it fails (one line per failing piece); 2 the file\n"
       "cannot be read or is not a valid mission.json.");
 
+  vigil::cli::RenderArgs render_args;
+  CLI::App* render_cmd = vigil::cli::add_render_command(app, render_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -316,5 +344,6 @@ int main(int argc, char** argv) {
   }
   if (*run_cmd) return run(ro);
   if (*check_cmd) return check(mission_file);
+  if (*render_cmd) return vigil::cli::render(render_args);
   return kBadInput;
 }

@@ -1,5 +1,5 @@
-# `vigil run --reproducible` twice on the same scenario: mission.json must be byte-identical, and
-# `vigil check` must accept it (ctest: tests/CMakeLists.txt).
+# `vigil run --reproducible` twice on the same scenario: mission.json, samples.csv and the figures
+# (PNG, SVG, PDF) must be byte-identical (ctest: tests/CMakeLists.txt).
 #   VIGIL, WORK_DIR, SCENARIO
 cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE "${WORK_DIR}")
@@ -33,4 +33,11 @@ file(SHA256 "${WORK_DIR}/b/samples.csv" cb)
 if(NOT ca STREQUAL cb)
   message(FATAL_ERROR "samples.csv differs between two --reproducible runs")
 endif()
+foreach(figure map.png map.svg map.pdf histories.png histories.svg histories.pdf)
+  file(SHA256 "${WORK_DIR}/a/${figure}" fa)
+  file(SHA256 "${WORK_DIR}/b/${figure}" fb)
+  if(NOT fa STREQUAL fb)
+    message(FATAL_ERROR "${figure} differs between two --reproducible runs")
+  endif()
+endforeach()
 message(STATUS "ok: two --reproducible runs gave identical files")
