@@ -297,7 +297,6 @@ Scene build_histories(const mission::MissionResult& result, const target::Target
   }
   const double left = 14.0 + label_size.height() + 12.0 + ytick_w + 9.0;
   const double plot_w = scene.width - left - right;
-  const Range xrange{0.0, T};
   const Ticks xt = choose_ticks(0.0, T, plot_w, width_of, 18.0, false);
   const auto xdev = [left, plot_w, T](double t) { return left + t / T * plot_w; };
 
@@ -395,7 +394,6 @@ Scene build_histories(const mission::MissionResult& result, const target::Target
       }
     });
   }
-  (void)xrange;
   scene.add([placed, left, title = scene.title](Canvas& c) {
     c.text(left, 16.0, title, kTitleSize, kBlack, HAlign::kLeft, VAlign::kTop, true);
     for (const auto& p : placed) {

@@ -324,6 +324,7 @@ Scene build_map(const mission::MissionResult& result, const target::TargetMotion
     if (found) break;
     if (lsize.w + 36.0 > 0.35 * scene.width) {  // no room beside the axes: cover some data
       std::tie(xs, ys) = cands.front();
+      legend_box = {plot.right() - 10.0 - lsize.w, plot.y + 10.0, lsize.w, lsize.h};
       break;
     }
   }
