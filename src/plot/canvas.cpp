@@ -220,6 +220,7 @@ TextSize TextMeasure::measure(const std::string& text, double size, bool bold) c
 // ---- Canvas ------------------------------------------------------------------------------------
 
 Canvas::Canvas(Format format, int width, int height, const std::string& title) : format_(format) {
+  bytes_.reserve(std::size_t{1} << 20);  // most figures are smaller: no regrowth while writing
   switch (format) {
     case Format::kPng:
       surface_ = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);

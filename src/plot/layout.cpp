@@ -229,15 +229,17 @@ std::vector<double> simplify_polyline(const std::vector<double>& xy, double tole
   const auto finite = [&](std::size_t i) {
     return std::isfinite(xy[2 * i]) && std::isfinite(xy[2 * i + 1]);
   };
-  // Distance of point i from the segment a–b.
-  const auto off = [&](std::size_t a, std::size_t b, std::size_t i) {
+  // Squared distance of point i from the segment a–b.
+  const auto off2 = [&](std::size_t a, std::size_t b, std::size_t i) {
     const double ax = xy[2 * a], ay = xy[2 * a + 1], bx = xy[2 * b], by = xy[2 * b + 1];
     const double px = xy[2 * i] - ax, py = xy[2 * i + 1] - ay, dx = bx - ax, dy = by - ay;
     const double len2 = dx * dx + dy * dy;
-    if (len2 == 0.0) return std::hypot(px, py);
+    if (len2 == 0.0) return px * px + py * py;
     const double u = std::clamp((px * dx + py * dy) / len2, 0.0, 1.0);
-    return std::hypot(px - u * dx, py - u * dy);
+    const double ex = px - u * dx, ey = py - u * dy;
+    return ex * ex + ey * ey;
   };
+  const double tol2 = tolerance * tolerance;
   std::vector<double> out;
   out.reserve(xy.size());
   const auto keep = [&](std::size_t i) {
@@ -260,7 +262,7 @@ std::vector<double> simplify_polyline(const std::vector<double>& xy, double tole
       std::size_t b = a + 1;
       while (b + 1 <= end && b + 1 - a <= kMaxRun) {
         bool ok = true;
-        for (std::size_t k = a + 1; k <= b && ok; ++k) ok = off(a, b + 1, k) <= tolerance;
+        for (std::size_t k = a + 1; k <= b && ok; ++k) ok = off2(a, b + 1, k) <= tol2;
         if (!ok) break;
         ++b;
       }
