@@ -9,7 +9,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "vigil/io/io.hpp"
@@ -132,15 +131,21 @@ const vm::Piece* flown(const std::vector<vm::Piece>& pieces, double t) {
   return ::testing::AssertionSuccess();
 }
 
-/// Stroke colours (r, g, b in [0, 1]) of every <path> of an SVG written by cairo.
+/// Stroke colours (r, g, b in [0, 1]) of every <path> of an SVG written by cairo, whose styles
+/// read "…stroke:rgb(R%,G%,B%)…". (No std::regex: GCC 12 warns falsely inside it at -O1.)
 std::vector<Eigen::Vector3d> path_strokes(const std::string& svg) {
   std::vector<Eigen::Vector3d> out;
-  static const std::regex path(
-      R"(<path[^>]*style="[^"]*stroke:rgb\(([0-9.]+)%,([0-9.]+)%,([0-9.]+)%\))");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), path); it != std::sregex_iterator();
-       ++it)
-    out.emplace_back(std::stod((*it)[1]) / 100.0, std::stod((*it)[2]) / 100.0,
-                     std::stod((*it)[3]) / 100.0);
+  static const std::string kPath = "<path", kStroke = "stroke:rgb(";
+  for (std::size_t i = svg.find(kPath); i != std::string::npos; i = svg.find(kPath, i + 1)) {
+    const std::size_t end = svg.find('>', i);
+    const std::size_t at = svg.find(kStroke, i);
+    if (at == std::string::npos || at > end) continue;
+    double c[3];
+    std::istringstream in(svg.substr(at + kStroke.size(), 64));
+    char pct = 0, sep = 0;
+    in >> c[0] >> pct >> sep >> c[1] >> pct >> sep >> c[2] >> pct;
+    if (in) out.emplace_back(c[0] / 100.0, c[1] / 100.0, c[2] / 100.0);
+  }
   return out;
 }
 
