@@ -30,6 +30,7 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)  # PNG encoding (cairo's dependency)
+pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)  # plot::release_caches
 
 # Flags shared by every target built here (not exported to consumers).
 add_library(vigil_build_flags INTERFACE)
@@ -62,7 +63,7 @@ target_link_libraries(vigil PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:vigil
 target_link_libraries(vigil PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 # cairo and libpng are compiled libraries used only inside src/plot: linked privately, found again by
 # vigilConfig.cmake for consumers of the static library.
-target_link_libraries(vigil PRIVATE PkgConfig::CAIRO PkgConfig::LIBPNG)
+target_link_libraries(vigil PRIVATE PkgConfig::CAIRO PkgConfig::LIBPNG PkgConfig::FONTCONFIG)
 target_compile_features(vigil PUBLIC cxx_std_20)
 if(NLopt_FOUND)
   file(GLOB VIGIL_NLOPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/backends/nlopt/*.cpp)

@@ -18,6 +18,7 @@ packages=(
   libcli11-dev      # the command-line tool (apps/vigil)
   libcairo2-dev     # figures (src/plot): one drawing code for PNG, SVG and PDF
   libpng-dev        # figures: PNG encoding
+  libfontconfig-dev # figures: releasing the font caches at exit
   fonts-dejavu-core # the figures' font (DejaVu Sans)
   clang-format      # formatting check
 )

@@ -116,6 +116,7 @@ int render(const RenderArgs& args) {
     if (::access(dir.c_str(), W_OK | X_OK) != 0)
       throw std::runtime_error(dir.string() + " is not writable");
     const auto files = plot::render_figures(result, *motion, options, dir);
+    plot::release_caches();
     if (!args.quiet) {
       std::printf("vigil render: %s\n", args.mission.c_str());
       for (const auto& f : files) std::printf("  wrote %s\n", f.c_str());

@@ -212,6 +212,7 @@ int run(const RunOptions& o) {
     try {
       const vigil::target::TargetMotion motion(scenario.target, scenario.duration, scenario.seed);
       const auto files = vigil::plot::render_figures(written, motion, figures, dir);
+      vigil::plot::release_caches();
       if (!o.quiet) {
         std::printf("wrote figures:");
         for (const auto& f : files) std::printf(" %s", f.filename().c_str());

@@ -2,6 +2,9 @@
 // histories: histories.cpp).
 #include "vigil/plot/figures.hpp"
 
+#include <cairo.h>
+#include <fontconfig/fontconfig.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -158,6 +161,11 @@ std::vector<std::filesystem::path> render_figures(const mission::MissionResult& 
   }
   if (failure) std::rethrow_exception(failure);
   return written;
+}
+
+void release_caches() {
+  cairo_debug_reset_static_data();
+  FcFini();
 }
 
 namespace detail {

@@ -21,6 +21,14 @@ namespace vm = vigil::mission;
 
 namespace {
 
+/// Frees cairo's and fontconfig's caches after the last test, so that the leak checker of the
+/// sanitizer build reports only real leaks.
+class ReleaseFontCaches : public ::testing::Environment {
+ public:
+  void TearDown() override { vp::release_caches(); }
+};
+const auto* const kReleaseFontCaches = ::testing::AddGlobalTestEnvironment(new ReleaseFontCaches);
+
 /// The paper's Scenario 2 (the target starts moving at t = 1 s; every UAV's first flight is
 /// replanned), flown once for all tests.
 class PlotFigures : public ::testing::Test {

@@ -93,4 +93,10 @@ std::vector<std::filesystem::path> render_figures(const mission::MissionResult& 
                                                   const FigureOptions& options,
                                                   const std::filesystem::path& dir);
 
+/// Frees the process-wide caches that cairo and fontconfig keep once text has been drawn (font
+/// faces, font patterns, the font configuration), which leak checkers otherwise report at exit.
+/// Call it after the last figure, when no other thread of the process uses cairo or fontconfig
+/// (vigil's command line calls it before exiting; the tests at their end).
+void release_caches();
+
 }  // namespace vigil::plot
