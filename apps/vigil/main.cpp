@@ -1,7 +1,9 @@
 // vigil — the command-line tool: run a scenario file, check a mission.json.
 //
-//   vigil run SCENARIO.yaml --out DIR [--quiet] [--reproducible] [--no-replay]
+//   vigil run SCENARIO.yaml --out DIR [--quiet] [--reproducible] [--at T]... [--no-figures]
+//             [--no-replay]
 //   vigil check DIR/mission.json
+//   vigil render DIR/mission.json [--out DIR2] [--at T]... [--format png,svg,pdf]
 //
 // Exit codes: 0 success (every flown piece certified / the audit holds), 1 the mission ran (or the
 // file was read) but something did not certify, 2 bad input (scenario, mission file, options) or
@@ -19,6 +21,7 @@
 #include <sstream>
 #include <string>
 
+#include "figures_cli.hpp"
 #include "vigil/io/io.hpp"
 #include "vigil/mission/mission.hpp"
 #include "vigil/replay/replay.hpp"
@@ -43,6 +46,7 @@ struct RunOptions {
   bool quiet = false;
   bool reproducible = false;
   bool no_replay = false;  ///< do not write DIR/replay.html
+  vigil::cli::FigureArgs figures;  // --at, --format, --no-figures
 };
 
 /// Why `dir` cannot become the output directory, or empty. Checked before the mission runs, so a
@@ -166,6 +170,13 @@ int run(const RunOptions& o) {
     std::fprintf(stderr, "vigil: %s\n", e.what());
     return kBadInput;
   }
+  vigil::plot::FigureOptions figures;
+  if (!o.figures.none) {
+    if (auto why = vigil::cli::figure_options(o.figures, scenario.duration, figures)) {
+      std::fprintf(stderr, "vigil: %s\n", why->c_str());
+      return kBadInput;
+    }
+  }
   const fs::path dir(o.out);
   if (const std::string why = output_problem(dir); !why.empty()) {
     std::fprintf(stderr, "vigil: --out: %s\n", why.c_str());
@@ -191,14 +202,13 @@ int run(const RunOptions& o) {
 
   MissionResult written = result;
   if (o.reproducible) strip_wall_clock(written);
+  // The truth, for the replay and the figures (the mission validated the scenario's target).
+  const vigil::target::TargetMotion motion(scenario.target, scenario.duration, scenario.seed);
   try {
     const std::string json = vigil::io::mission_json(written);
     const std::string csv = vigil::io::samples_csv(written);
     std::string page;  // the replay (docs/replay.md); it embeds no wall-clock field
-    if (!o.no_replay) {
-      const vigil::target::TargetMotion motion(scenario.target, scenario.duration, scenario.seed);
-      page = vigil::replay::html(written, motion);
-    }
+    if (!o.no_replay) page = vigil::replay::html(written, motion);
     fs::create_directories(dir);
     vigil::io::write_atomically(dir / "mission.json", json);
     vigil::io::write_atomically(dir / "samples.csv", csv);
@@ -211,6 +221,20 @@ int run(const RunOptions& o) {
     std::printf("wrote %s, %s", (dir / "mission.json").c_str(), (dir / "samples.csv").c_str());
     if (!o.no_replay) std::printf(", %s", (dir / "replay.html").c_str());
     std::printf("\n");
+  }
+  if (!o.figures.none) {
+    try {
+      const auto files = vigil::plot::render_figures(written, motion, figures, dir);
+      vigil::plot::release_caches();
+      if (!o.quiet) {
+        std::printf("wrote figures:");
+        for (const auto& f : files) std::printf(" %s", f.filename().c_str());
+        std::printf("\n");
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "vigil: cannot write the figures: %s\n", e.what());
+      return kBadInput;
+    }
   }
   return result.metrics.all_certified ? kOk : kNotCertified;
 }
@@ -292,7 +316,7 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand(
       "run",
       "Plan and simulate the mission of a scenario file; write DIR/mission.json, "
-      "DIR/samples.csv and DIR/replay.html");
+      "DIR/samples.csv, the figures (docs/figures.md) and DIR/replay.html");
   run_cmd->add_option("scenario", ro.scenario, "Scenario file (YAML, docs/scenario.md)")
       ->required()
       ->type_name("SCENARIO.yaml");
@@ -306,6 +330,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--reproducible", ro.reproducible,
                     "Write every wall-clock field (solve times, wall times) as 0, so that the "
                     "same scenario and seed give a byte-identical mission.json");
+  vigil::cli::add_figure_options(run_cmd, ro.figures, true);
   run_cmd->add_flag("--no-replay", ro.no_replay,
                     "Do not write DIR/replay.html (the interactive replay, docs/replay.md)");
   run_cmd->footer(
@@ -324,6 +349,9 @@ int main(int argc, char** argv) {
       "Exit codes: 0 the audit holds; 1 it fails (one line per failing piece); 2 the file\n"
       "cannot be read or is not a valid mission.json.");
 
+  vigil::cli::RenderArgs render_args;
+  CLI::App* render_cmd = vigil::cli::add_render_command(app, render_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -332,5 +360,6 @@ int main(int argc, char** argv) {
   }
   if (*run_cmd) return run(ro);
   if (*check_cmd) return check(mission_file);
+  if (*render_cmd) return vigil::cli::render(render_args);
   return kBadInput;
 }
