@@ -324,6 +324,19 @@ Prediction predict(const Measurement& m, double a, double b, const PredictionOpt
       detail::certified_fit(g, analytic, first, last, options.tolerance);
   Curve2d::ControlPoints cp = fit.control_points.colwise() + p0;
   const double bound = fit.bound + detail::translation_rounding(cp);
+  // E[p] = p0 + iM/ω − (iM/ω) e^{iωτ} is a circle of radius |M|/|ω| around p0 + iM/ω: the
+  // constant curve at its centre is within that radius at every instant. For a target turning
+  // fast over a long interval (|ω| h ≫ 1) no polynomial of max_degree comes close, and the fit's
+  // certified bound grows far beyond the radius (hundreds of metres: a no-fly radius larger than
+  // the outer circle); the centre is then the better certified prediction.
+  const double radius = amplitude / std::abs(omega);
+  if (bound > radius) {
+    Curve2d::ControlPoints centre(2, 2);
+    centre.col(0) = p0 + Eigen::Vector2d(-M.y(), M.x()) / omega;
+    centre.col(1) = centre.col(0);
+    const double rounding = detail::translation_rounding(centre);
+    return {Curve2d(std::move(centre), a, b), radius * (1.0 + 1e-12) + rounding};
+  }
   return {Curve2d(std::move(cp), a, b), bound};
 }
 

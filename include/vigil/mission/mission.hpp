@@ -36,7 +36,9 @@ class Schedule {
   /// Number of slots that start before the end of the mission.
   int slots() const { return slots_; }
   double slot_start(int k) const { return first_start_ + k * window_; }
-  double slot_end(int k) const { return slot_start(k) + window_; }
+  /// slot_start(k + 1) exactly (not slot_start(k) + T_Δ, which can differ from it by an ulp and
+  /// leave a one-ulp overlap of consecutive windows that the clearance split cannot handle).
+  double slot_end(int k) const { return slot_start(k + 1); }
   int owner(int k) const { return k % uavs_; }
   /// The first slot of UAV i at or after slot k (i.e. its next monitoring window), or -1.
   int next_slot(int uav, int from_slot = 0) const;
