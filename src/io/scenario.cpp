@@ -29,7 +29,9 @@ struct Level {
 
 const std::vector<Level>& levels() {
   static const std::vector<Level> kLevels = {
-      {"", {"name", "seed", "duration", "uav", "monitoring", "target", "planner", "metrics"}},
+      {"",
+       {"name", "seed", "duration", "uav", "monitoring", "target", "planner", "metrics",
+        "variations"}},
       {"uav", {"initial", "limits", "camera"}},
       {"uav.initial[]", {"position", "heading", "speed", "turn_rate"}},
       {"uav.limits", {"speed_min", "speed_max", "turn_rate_max", "separation_min"}},
@@ -54,6 +56,16 @@ const std::vector<Level>& levels() {
        {"degree", "pieces", "clearance_pieces", "backend", "backup_backend", "max_attempts",
         "screening_margin"}},
       {"metrics", {"sample_period"}},
+      {"variations",
+       {"uavs", "start_jitter", "heading_jitter", "limits", "monitoring", "target", "random_target",
+        "measurement"}},
+      {"variations.limits", {"speed_min", "speed_max", "turn_rate_max", "separation_min"}},
+      {"variations.monitoring", {"window"}},
+      {"variations.target", {"speed", "heading"}},
+      {"variations.random_target",
+       {"probability", "mean_interval", "speed_max", "turn_rate_max", "stop_probability"}},
+      {"variations.measurement",
+       {"position_noise", "heading_noise", "speed_noise", "turn_rate_noise", "latency"}},
   };
   return kLevels;
 }
@@ -338,6 +350,22 @@ class Mapping {
   void read(std::string_view key, Eigen::Vector2d& out) const {
     if (auto v = get(key)) out = reader_.point(*v, child_path(key));
   }
+  /// A range [lo, hi] of a campaign's variations, or one number (lo = hi).
+  void read(std::string_view key, std::optional<mission::Range>& out) const {
+    const auto v = get(key);
+    if (!v) return;
+    const std::string path = child_path(key);
+    if (v->IsSequence()) {
+      if (v->size() != 2)
+        reader_.fail(&*v, path,
+                     "expected a range [lo, hi] (2 numbers) or one number, got " + describe(*v));
+      out = mission::Range{reader_.number((*v)[0], path + "[0]"),
+                           reader_.number((*v)[1], path + "[1]")};
+      return;
+    }
+    const double x = reader_.number(*v, path);
+    out = mission::Range{x, x};
+  }
   double required_number(std::string_view key) const {
     return reader_.number(required(key), child_path(key));
   }
@@ -551,6 +579,60 @@ mission::Scenario read_scenario(Reader& r, const YAML::Node& root) {
     const Mapping m(r, *node, "metrics", "metrics");
     m.read("sample_period", s.metrics_sample_period);
   }
+
+  // variations (campaigns)
+  if (auto node = top.get("variations")) {
+    const Mapping m(r, *node, "variations", "variations");
+    auto& v = s.variations;
+    if (auto u = m.get("uavs")) {
+      const std::string path = m.child_path("uavs");
+      if (u->IsSequence() && u->size() == 2) {
+        v.uavs = std::array<int, 2>{static_cast<int>(r.integer((*u)[0], path + "[0]", 2, 64)),
+                                    static_cast<int>(r.integer((*u)[1], path + "[1]", 2, 64))};
+      } else if (u->IsScalar()) {
+        const int n = static_cast<int>(r.integer(*u, path, 2, 64));
+        v.uavs = std::array<int, 2>{n, n};
+      } else {
+        r.fail(&*u, path,
+               "expected a range [lo, hi] of UAV counts (2 integers) or one integer, got " +
+                   describe(*u));
+      }
+    }
+    m.read("start_jitter", v.start_jitter);
+    m.read("heading_jitter", v.heading_jitter);
+    if (auto n = m.get("limits")) {
+      const Mapping l(r, *n, "variations.limits", "variations.limits");
+      l.read("speed_min", v.speed_min);
+      l.read("speed_max", v.speed_max);
+      l.read("turn_rate_max", v.turn_rate_max);
+      l.read("separation_min", v.separation_min);
+    }
+    if (auto n = m.get("monitoring")) {
+      const Mapping l(r, *n, "variations.monitoring", "variations.monitoring");
+      l.read("window", v.window);
+    }
+    if (auto n = m.get("target")) {
+      const Mapping l(r, *n, "variations.target", "variations.target");
+      l.read("speed", v.target_speed);
+      l.read("heading", v.target_heading);
+    }
+    if (auto n = m.get("random_target")) {
+      const Mapping l(r, *n, "variations.random_target", "variations.random_target");
+      l.read("probability", v.random_probability);
+      l.read("mean_interval", v.random_mean_interval);
+      l.read("speed_max", v.random_speed_max);
+      l.read("turn_rate_max", v.random_turn_rate_max);
+      l.read("stop_probability", v.random_stop_probability);
+    }
+    if (auto n = m.get("measurement")) {
+      const Mapping l(r, *n, "variations.measurement", "variations.measurement");
+      l.read("position_noise", v.position_noise);
+      l.read("heading_noise", v.heading_noise);
+      l.read("speed_noise", v.speed_noise);
+      l.read("turn_rate_noise", v.turn_rate_noise);
+      l.read("latency", v.latency);
+    }
+  }
   return s;
 }
 
@@ -692,6 +774,46 @@ Json scenario_to_json(const mission::Scenario& s) {
 
   j["metrics"] = Json::object();
   j["metrics"]["sample_period"] = number(s.metrics_sample_period);
+
+  // Written only when the scenario declares variations (a concrete scenario has none).
+  const auto& v = s.variations;
+  if (!v.empty()) {
+    Json var = Json::object();
+    const auto range = [](const std::optional<mission::Range>& r, Json& into, const char* key) {
+      if (r) into[key] = Json::array({number(r->lo), number(r->hi)});
+    };
+    if (v.uavs) var["uavs"] = Json::array({(*v.uavs)[0], (*v.uavs)[1]});
+    var["start_jitter"] = number(v.start_jitter);
+    var["heading_jitter"] = number(v.heading_jitter);
+    Json limits = Json::object();
+    range(v.speed_min, limits, "speed_min");
+    range(v.speed_max, limits, "speed_max");
+    range(v.turn_rate_max, limits, "turn_rate_max");
+    range(v.separation_min, limits, "separation_min");
+    var["limits"] = std::move(limits);
+    Json mon = Json::object();
+    range(v.window, mon, "window");
+    var["monitoring"] = std::move(mon);
+    Json tgt = Json::object();
+    range(v.target_speed, tgt, "speed");
+    range(v.target_heading, tgt, "heading");
+    var["target"] = std::move(tgt);
+    Json random_target = Json::object();
+    random_target["probability"] = number(v.random_probability);
+    range(v.random_mean_interval, random_target, "mean_interval");
+    range(v.random_speed_max, random_target, "speed_max");
+    range(v.random_turn_rate_max, random_target, "turn_rate_max");
+    range(v.random_stop_probability, random_target, "stop_probability");
+    var["random_target"] = std::move(random_target);
+    Json mea = Json::object();
+    range(v.position_noise, mea, "position_noise");
+    range(v.heading_noise, mea, "heading_noise");
+    range(v.speed_noise, mea, "speed_noise");
+    range(v.turn_rate_noise, mea, "turn_rate_noise");
+    range(v.latency, mea, "latency");
+    var["measurement"] = std::move(mea);
+    j["variations"] = std::move(var);
+  }
   return j;
 }
 

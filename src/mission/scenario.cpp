@@ -96,6 +96,7 @@ std::optional<std::string> Scenario::validate() const {
       !(metrics_sample_period <= m.window))
     return "metrics.sample_period = " + num(metrics_sample_period) +
            " s must be finite, > 0 and <= monitoring.window = " + num(m.window) + " s";
+  if (auto why = variations.validate()) return why;
   return check_schedule(*this);
 }
 

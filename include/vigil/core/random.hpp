@@ -63,6 +63,8 @@ namespace streams {
 inline constexpr std::uint64_t kEntryAngles = 1;
 inline constexpr std::uint64_t kMeasurementNoise = 2;
 inline constexpr std::uint64_t kTargetManoeuvres = 3;
+/// A campaign's per-seed variation of the scenario (mission::vary).
+inline constexpr std::uint64_t kVariations = 4;
 }  // namespace streams
 
 }  // namespace vigil

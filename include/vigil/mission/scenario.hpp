@@ -6,6 +6,7 @@
 /// the same whether the scenario came from a file or from C++.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -44,6 +45,43 @@ struct MonitoringOptions {
   std::optional<double> end_clearance;
 };
 
+/// A closed interval [lo, hi] from which a campaign draws a value uniformly (lo == hi: fixed).
+struct Range {
+  double lo = 0.0, hi = 0.0;
+  bool operator==(const Range&) const = default;
+};
+
+/// What a campaign may change from one seed to the next (the scenario file's `variations:`
+/// section, docs/scenario.md). mission::vary(scenario, seed) applies it; a key left out (nullopt,
+/// or 0 for the jitters) leaves that part of the scenario as written. The seed itself always
+/// varies the entry angles, the measurement noise and random manoeuvres (core/random.hpp streams).
+struct Variations {
+  /// Number of UAVs, drawn uniformly from the integers in [uavs[0], uavs[1]] ⊂ [2, 64]: the first
+  /// n entries of uav.initial, and beyond them UAVs continuing the line of the last two entries
+  /// (same spacing, heading, speed and turn rate).
+  std::optional<std::array<int, 2>> uavs;
+  double start_jitter = 0.0;    ///< m (≥ 0): each start position moves uniformly within this disc
+  double heading_jitter = 0.0;  ///< rad (in [0, π]): each start heading moves uniformly by ± this
+  /// uav.limits.
+  std::optional<Range> speed_min, speed_max, turn_rate_max, separation_min;
+  std::optional<Range> window;                        ///< monitoring.window, s
+  std::optional<Range> target_speed, target_heading;  ///< target.initial, m/s and rad
+  /// Probability (in [0, 1]) that a mission's target makes random manoeuvres (target.random
+  /// enabled), drawn with the ranges below (left out: target.random's values as written).
+  double random_probability = 0.0;
+  std::optional<Range> random_mean_interval, random_speed_max, random_turn_rate_max,
+      random_stop_probability;
+  /// target.measurement: noise standard deviations (m, rad, m/s, rad/s) and latency (s).
+  std::optional<Range> position_noise, heading_noise, speed_noise, turn_rate_noise, latency;
+
+  /// True when nothing varies but the seed.
+  bool empty() const;
+  /// Empty when valid; otherwise a message naming the key (variations.limits.speed_max …), its
+  /// value and what is allowed.
+  std::optional<std::string> validate() const;
+  bool operator==(const Variations&) const = default;
+};
+
 struct Scenario {
   /// Every member at its documented default (out of line: GCC 12 fails on the NSDMI form).
   Scenario();
@@ -66,6 +104,9 @@ struct Scenario {
   /// Step of the sampled mission metrics (view fraction, line-of-sight error), s (> 0). The
   /// safety metrics are certified, not sampled. Default 0.01 s.
   double metrics_sample_period = 0.01;
+  /// What a campaign varies per seed (mission::vary); empty by default. A single `vigil run`
+  /// ignores it unless given --seed.
+  Variations variations;
 
   /// Empty when the scenario can be run; otherwise a message naming the key (as in the YAML
   /// file, e.g. "uav.limits.speed_min"), its value and what is allowed. Includes the schedule
