@@ -66,7 +66,7 @@ endif()
 set_target_properties(vigil PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION})
 
 # ---- the command-line tool ---------------------------------------------------------------------
-add_executable(vigil_cli apps/vigil/main.cpp)
+add_executable(vigil_cli apps/vigil/main.cpp apps/vigil/campaign.cpp)
 set_target_properties(vigil_cli PROPERTIES OUTPUT_NAME vigil)
 target_link_libraries(vigil_cli PRIVATE vigil::vigil CLI11::CLI11 vigil_build_flags)
 

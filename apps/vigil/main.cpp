@@ -1,11 +1,12 @@
 // vigil — the command-line tool: run a scenario file, check a mission.json.
 //
-//   vigil run SCENARIO.yaml --out DIR [--quiet] [--reproducible]
+//   vigil run SCENARIO.yaml --out DIR [--seed S] [--quiet] [--reproducible]
+//   vigil campaign SCENARIO.yaml --seeds A:B [--jobs N] --out FILE.jsonl [--resume]  (campaign.cpp)
 //   vigil check DIR/mission.json
 //
 // Exit codes: 0 success (every flown piece certified / the audit holds), 1 the mission ran (or the
 // file was read) but something did not certify, 2 bad input (scenario, mission file, options) or
-// an output that cannot be written.
+// an output that cannot be written; 130 interrupted (SIGINT).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -19,7 +20,9 @@
 #include <sstream>
 #include <string>
 
+#include "commands.hpp"
 #include "vigil/io/io.hpp"
+#include "vigil/mission/campaign.hpp"
 #include "vigil/mission/mission.hpp"
 
 namespace {
@@ -41,7 +44,11 @@ struct RunOptions {
   std::string out;
   bool quiet = false;
   bool reproducible = false;
+  std::optional<std::uint64_t> seed;  ///< --seed: the campaign mission of this seed
 };
+
+/// Thrown from the progress callback when SIGINT arrives: the mission is abandoned.
+struct Interrupted {};
 
 /// Why `dir` cannot become the output directory, or empty. Checked before the mission runs, so a
 /// bad --out costs nothing: DIR must be a directory if it exists, otherwise its nearest existing
@@ -161,6 +168,14 @@ int run(const RunOptions& o) {
     std::fprintf(stderr, "vigil: %s\n", e.what());
     return kBadInput;
   }
+  if (o.seed) {  // exactly the mission `vigil campaign` flies for this seed
+    scenario = vigil::mission::vary(scenario, *o.seed);
+    if (auto why = scenario.validate()) {
+      std::fprintf(stderr, "vigil: %s with --seed %llu: rejected: %s\n", o.scenario.c_str(),
+                   static_cast<unsigned long long>(*o.seed), why->c_str());
+      return kBadInput;
+    }
+  }
   const fs::path dir(o.out);
   if (const std::string why = output_problem(dir); !why.empty()) {
     std::fprintf(stderr, "vigil: --out: %s\n", why.c_str());
@@ -169,9 +184,16 @@ int run(const RunOptions& o) {
 
   ProgressReport progress(!o.quiet);
   MissionResult result;
+  vigil::cli::install_interrupt_handler();
   try {
-    result = vigil::mission::run_mission(
-        scenario, [&progress](const vigil::mission::Progress& p) { progress(p); });
+    result = vigil::mission::run_mission(scenario, [&progress](const vigil::mission::Progress& p) {
+      if (vigil::cli::interrupted()) throw Interrupted{};
+      progress(p);
+    });
+  } catch (const Interrupted&) {
+    progress.finish();
+    std::fprintf(stderr, "vigil: interrupted; nothing written\n");
+    return vigil::cli::kInterrupted;
   } catch (const std::invalid_argument& e) {
     progress.finish();
     std::fprintf(stderr, "vigil: %s: %s\n", o.scenario.c_str(), e.what());
@@ -182,6 +204,10 @@ int run(const RunOptions& o) {
     return kNotCertified;
   }
   progress.finish();
+  if (vigil::cli::interrupted()) {
+    std::fprintf(stderr, "vigil: interrupted; nothing written\n");
+    return vigil::cli::kInterrupted;
+  }
   if (!o.quiet) print_summary(result);
 
   MissionResult written = result;
@@ -198,6 +224,8 @@ int run(const RunOptions& o) {
   }
   if (!o.quiet)
     std::printf("wrote %s and %s\n", (dir / "mission.json").c_str(), (dir / "samples.csv").c_str());
+  // SIGINT while writing: the files are complete (each was renamed into place whole).
+  if (vigil::cli::interrupted()) return vigil::cli::kInterrupted;
   return result.metrics.all_certified ? kOk : kNotCertified;
 }
 
@@ -292,10 +320,18 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--reproducible", ro.reproducible,
                     "Write every wall-clock field (solve times, wall times) as 0, so that the "
                     "same scenario and seed give a byte-identical mission.json");
+  run_cmd
+      ->add_option("--seed", ro.seed,
+                   "Fly the campaign mission of this seed: the scenario's seed replaced and its "
+                   "variations drawn from it, exactly as `vigil campaign` does")
+      ->type_name("S");
   run_cmd->footer(
       "Exit codes: 0 every flown piece certified; 1 something did not certify (or the\n"
       "simulation failed); 2 bad scenario or options, --out cannot be written (nothing is\n"
-      "written then).");
+      "written then); 130 interrupted by SIGINT (nothing is written).");
+
+  vigil::cli::CampaignOptions co;
+  CLI::App* campaign_cmd = vigil::cli::add_campaign_command(app, co);
 
   std::string mission_file;
   CLI::App* check_cmd = app.add_subcommand(
@@ -315,6 +351,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? kOk : kBadInput;
   }
   if (*run_cmd) return run(ro);
+  if (*campaign_cmd) return vigil::cli::campaign(co);
   if (*check_cmd) return check(mission_file);
   return kBadInput;
 }

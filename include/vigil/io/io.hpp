@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "vigil/mission/campaign.hpp"
 #include "vigil/mission/mission.hpp"
 
 namespace vigil::io {
@@ -44,6 +45,23 @@ mission::MissionResult parse_mission(const std::string& text,
 /// CSV of the flown mission sampled every `period` s: t, then per UAV x, y, speed, heading,
 /// turn rate, kind; then the true target x, y.
 std::string samples_csv(const mission::MissionResult& result, double period = 0.1);
+
+/// A 64-bit fingerprint (FNV-1a) of the resolved scenario (scenario_json): a campaign's JSON lines
+/// carry it, so that resuming refuses a file written for another scenario.
+std::uint64_t scenario_fingerprint(const mission::Scenario& scenario);
+
+/// One campaign mission as one line of JSON (no newline; schema "vigil.campaign/1",
+/// docs/campaign.md): seed, outcome, the varied values, metrics, margins, fallbacks, coverage gaps
+/// with their reasons and the dense re-check.
+std::string campaign_line(const mission::CampaignRecord& record, std::uint64_t fingerprint);
+/// Reads a line written by campaign_line back (every field it writes); `fingerprint` receives the
+/// line's. Throws InputError naming `origin` (e.g. "runs.jsonl:12").
+mission::CampaignRecord parse_campaign_line(const std::string& line, const std::string& origin,
+                                            std::uint64_t* fingerprint = nullptr);
+
+/// A campaign's summary as JSON text (FILE.summary.json): the counts, gaps by cause, fallbacks,
+/// dense re-check totals and the worst cases with their seeds.
+std::string campaign_summary_json(const mission::CampaignSummary& summary);
 
 /// Writes `content` to `path` atomically (temporary file + rename). Throws std::runtime_error
 /// naming the path on failure.
