@@ -104,3 +104,35 @@ add_test(NAME cli_reproducible
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible -DSCENARIO=${VIGIL_SCENARIO2}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproducible.cmake)
 set_tests_properties(cli_reproducible PROPERTIES LABELS cli TIMEOUT 1200)
+
+# ---- campaigns: vigil campaign, --resume, --seed, SIGINT ---------------------------------------
+set(VIGIL_CLI_CAMPAIGN ${CMAKE_CURRENT_SOURCE_DIR}/cli/campaign.yaml)
+vigil_cli_test(campaign "-DARGS=campaign|${VIGIL_CLI_CAMPAIGN}|--seeds|1:3|--jobs|2|--out|c.jsonl"
+  -DEXPECT_RC=0 "-DEXPECT_STDOUT=3 missions|coverage 1.0|worst certified margins|vigil run"
+  "-DPRESENT=c.jsonl|c.jsonl.summary.json")
+vigil_cli_test(campaign_bad_seeds
+  "-DARGS=campaign|${VIGIL_CLI_CAMPAIGN}|--seeds|5:2|--out|c.jsonl" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=--seeds|'5:2'|0 <= A <= B" -DABSENT=c.jsonl)
+vigil_cli_test(campaign_bad_seeds_text
+  "-DARGS=campaign|${VIGIL_CLI_CAMPAIGN}|--seeds|-1:x|--out|c.jsonl" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=--seeds|'-1:x'|A:B" -DABSENT=c.jsonl)
+vigil_cli_test(campaign_bad_jobs
+  "-DARGS=campaign|${VIGIL_CLI_CAMPAIGN}|--seeds|1:2|--jobs|0|--out|c.jsonl" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=--jobs|0|[1, 256]" -DABSENT=c.jsonl)
+vigil_cli_test(campaign_bad_variations -DSCENARIO_BASE=${VIGIL_CLI_CAMPAIGN}
+  "-DARGS=campaign|scenario.yaml|--seeds|1:2|--out|c.jsonl" -DEXPECT_RC=2
+  "-DEXPECT_STDERR=scenario.yaml:15:17: variations.start_jitter = -5 m|>= 0" -DABSENT=c.jsonl
+  "-DEDIT1_FROM=start_jitter: 5" "-DEDIT1_TO=start_jitter: -5")
+vigil_cli_test(run_seed "-DARGS=run|${VIGIL_CLI_CAMPAIGN}|--seed|3|--out|out" -DEXPECT_RC=0
+  "-DEXPECT_STDOUT=(seed 3)|coverage" "-DPRESENT=out/mission.json")
+add_test(NAME cli_campaign_resume
+  COMMAND ${CMAKE_COMMAND} -DVIGIL=$<TARGET_FILE:vigil_cli>
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/campaign_resume -DSCENARIO=${VIGIL_CLI_CAMPAIGN}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/campaign_resume.cmake)
+set_tests_properties(cli_campaign_resume PROPERTIES LABELS cli TIMEOUT 600)
+add_executable(vigil_sigint_test cli/sigint_test.cpp)
+target_link_libraries(vigil_sigint_test PRIVATE vigil::vigil vigil_build_flags)
+add_test(NAME cli_sigint
+  COMMAND vigil_sigint_test $<TARGET_FILE:vigil_cli> ${VIGIL_SCENARIO2} ${VIGIL_CLI_CAMPAIGN}
+    ${CMAKE_CURRENT_BINARY_DIR}/cli/sigint)
+set_tests_properties(cli_sigint PROPERTIES LABELS cli TIMEOUT 900)

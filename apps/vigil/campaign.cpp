@@ -232,10 +232,10 @@ int campaign(const CampaignOptions& o) {
                  o.seeds.c_str(), static_cast<unsigned long long>(last - first) + 1ull);
     return kBadInput;
   }
-  int jobs = o.jobs;
-  if (jobs == 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs =
+      o.jobs.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   if (jobs < 1 || jobs > 256) {
-    std::fprintf(stderr, "vigil: --jobs: %d is not in [1, 256]\n", o.jobs);
+    std::fprintf(stderr, "vigil: --jobs: %d is not in [1, 256]\n", jobs);
     return kBadInput;
   }
   if (!(o.dense_step > 0.0 && o.dense_step <= 1.0)) {

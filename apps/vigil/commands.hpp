@@ -3,6 +3,7 @@
 // with `vigil run`.
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace vigil::cli {
@@ -16,8 +17,8 @@ bool interrupted();
 
 struct CampaignOptions {
   std::string scenario;
-  std::string seeds;  ///< "A:B", parsed by campaign()
-  int jobs = 0;       ///< 0: the number of hardware threads
+  std::string seeds;        ///< "A:B", parsed by campaign()
+  std::optional<int> jobs;  ///< nullopt: the number of hardware threads
   std::string out;
   bool resume = false;
   bool reproducible = false;

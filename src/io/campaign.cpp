@@ -172,7 +172,8 @@ mission::CampaignRecord parse_campaign_line(const std::string& line, const std::
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double (406: "number overflow").
     std::string what = e.what();
     if (const auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);
     throw InputError(origin + ": not a campaign line (not valid JSON: " + what + ")");

@@ -356,7 +356,8 @@ mission::MissionResult parse_mission(const std::string& text, const std::string&
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double (406: "number overflow").
     // e.what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: …".
     std::string what = e.what();
     if (const auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);

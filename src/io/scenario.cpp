@@ -267,7 +267,42 @@ class Reader {
 
   std::string text(const YAML::Node& node, const std::string& path) const {
     if (!node.IsScalar()) fail(&node, path, "expected a string, got " + describe(node));
+    // The scenario's strings go into mission.json, which is UTF-8 (and nlohmann refuses anything
+    // else when writing it).
+    if (const auto bad = invalid_utf8(node.Scalar()))
+      fail(&node, path,
+           "expected UTF-8 text, got an invalid byte at offset " + std::to_string(*bad));
     return node.Scalar();
+  }
+
+  /// The offset of the first byte that is not part of a valid UTF-8 sequence, if any.
+  static std::optional<std::size_t> invalid_utf8(const std::string& s) {
+    const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(s[i]); };
+    for (std::size_t i = 0; i < s.size();) {
+      const unsigned char c = byte(i);
+      std::size_t n = 0;
+      unsigned min = 0;
+      if (c < 0x80) {
+        ++i;
+        continue;
+      } else if ((c & 0xE0) == 0xC0) {
+        n = 1, min = 0x80;
+      } else if ((c & 0xF0) == 0xE0) {
+        n = 2, min = 0x800;
+      } else if ((c & 0xF8) == 0xF0) {
+        n = 3, min = 0x10000;
+      } else {
+        return i;
+      }
+      unsigned cp = c & (0x3F >> n);
+      for (std::size_t k = 1; k <= n; ++k) {
+        if (i + k >= s.size() || (byte(i + k) & 0xC0) != 0x80) return i;
+        cp = (cp << 6) | (byte(i + k) & 0x3F);
+      }
+      if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return i;
+      i += n + 1;
+    }
+    return std::nullopt;
   }
 
   Eigen::Vector2d point(const YAML::Node& node, const std::string& path) const {

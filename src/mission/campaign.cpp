@@ -339,8 +339,9 @@ DenseRecheck dense_recheck(const MissionResult& r, const Audit& audit, double st
         const double dist = (pos[i] - pos[j]).norm();
         d.min_separation = std::min(d.min_separation, dist);
         if (slack_below(dist, lim.separation_min)) {
+          // The audit certifies the separation of a pair in the lower-numbered UAV's part (each
+          // pair once): that is the certificate a violation contradicts.
           flag(*at[i], i, "separation from UAV " + std::to_string(j) + " " + num(dist) + " m", t);
-          flag(*at[j], j, "separation from UAV " + std::to_string(i) + " " + num(dist) + " m", t);
         }
       }
   }

@@ -1,0 +1,1 @@
+{"name": "j", "seed": 3, "duration": 100, "uav": {"initial": [{"position": [0, 0]}, {"position": [0, 25]}, {"position": [0, 50]}]}, "target": {"initial": {"position": [25, 25]}, "commands": [{"t": 1, "speed": 2}]}}
