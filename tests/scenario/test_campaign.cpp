@@ -220,3 +220,37 @@ TEST(Campaign, RandomisedCampaignIsSafeAndExplainsEveryMiss) {
   EXPECT_EQ(s.dense_violations, 0);
   EXPECT_EQ(s.unexplained, 0);
 }
+
+// Found by the first campaign: with a window like 11.068 s, slot_start(k) + T_Δ differed from
+// slot_start(k + 1) by an ulp, and the one-ulp overlap of consecutive windows on the fleet board
+// made the clearance split throw (Curve::restrict: empty interval).
+TEST(CampaignRegressions, ConsecutiveWindowsShareTheirEndPointsExactly) {
+  const vm::Schedule schedule(5, 30.0, 11.068074967473168, 120.0);
+  for (int k = 0; k + 1 < schedule.slots(); ++k)
+    EXPECT_EQ(schedule.slot_end(k), schedule.slot_start(k + 1)) << k;
+  vm::Scenario s = vm::paper_scenario(2);
+  s.monitoring.window = 11.068074967473168;
+  const vm::MissionResult r = vm::run_mission(s);
+  EXPECT_TRUE(r.metrics.all_certified);
+}
+
+// Found by the first campaign: a target turning at 1.2 rad/s over a 40 s flight; no polynomial of
+// max_degree fits E[p], the fit's certified bound reached hundreds of metres and the no-fly
+// radius exceeded the outer circle (12 of 40 missions aborted). E[p] is a circle of radius v/|ω|:
+// the prediction is its centre, certified within the radius.
+TEST(CampaignRegressions, FastTurningTargetPredictionStaysWithinItsCircle) {
+  vigil::target::Measurement m;
+  m.state.position = {25.0, 25.0};
+  m.state.heading = 0.3;
+  m.state.speed = 3.0;
+  m.state.turn_rate = 1.2;
+  const vigil::target::PredictionOptions o;
+  const auto pred = vigil::target::predict(m, 2.0, 42.0, o);
+  const double radius = 3.0 / 1.2;
+  EXPECT_LE(pred.error_bound, radius * (1 + 1e-9));
+  for (int k = 0; k <= 4000; ++k) {
+    const double t = 2.0 + 40.0 * k / 4000;
+    const Eigen::Vector2d truth = vigil::target::expected_position(m, t, o);
+    EXPECT_LE((pred.curve(t) - truth).norm(), pred.error_bound) << t;
+  }
+}
