@@ -66,6 +66,8 @@ bench: deps
 	@for b in $(BENCH_DIR)/bench/vigil_bench_*; do echo "== $$b"; $$b $(BENCH_ARGS) || exit 1; done
 
 fuzz: deps
+	@command -v clang++ > /dev/null || { echo "make fuzz needs clang and libFuzzer:" \
+	  "apt-get install clang libclang-rt-14-dev"; exit 1; }
 	@mkdir -p $(FUZZ_DIR)
 	@$(CMAKE) -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(ASAN_OPT)" -DVIGIL_BUILD_FUZZERS=ON \
