@@ -6,6 +6,7 @@ option(VIGIL_BUILD_BENCHMARKS "Build the Google Benchmark binaries in bench/" OF
 option(VIGIL_BUILD_EXAMPLES "Build the numbered examples" ON)
 option(VIGIL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(VIGIL_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(VIGIL_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; implies address,undefined)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -37,6 +38,11 @@ add_library(vigil_build_flags INTERFACE)
 target_compile_options(vigil_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 if(VIGIL_WARNINGS_AS_ERRORS)
   target_compile_options(vigil_build_flags INTERFACE -Werror)
+endif()
+if(VIGIL_BUILD_FUZZERS)
+  # Coverage instrumentation for libFuzzer in every vigil translation unit (fuzz/CMakeLists.txt).
+  set(VIGIL_SANITIZE "address,undefined")
+  target_compile_options(vigil_build_flags INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 if(VIGIL_SANITIZE)
   target_compile_options(vigil_build_flags INTERFACE -fsanitize=${VIGIL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -105,7 +111,7 @@ add_custom_command(OUTPUT ${VIGIL_WEB_CPP}
 target_sources(vigil PRIVATE ${VIGIL_WEB_CPP})
 
 # ---- the command-line tool ---------------------------------------------------------------------
-add_executable(vigil_cli apps/vigil/main.cpp)
+add_executable(vigil_cli apps/vigil/main.cpp apps/vigil/campaign.cpp)
 set_target_properties(vigil_cli PROPERTIES OUTPUT_NAME vigil)
 target_link_libraries(vigil_cli PRIVATE vigil::vigil CLI11::CLI11 vigil_build_flags)
 target_sources(vigil_cli PRIVATE apps/vigil/figures_cli.cpp)  # vigil render, figure options of run
@@ -134,4 +140,7 @@ if(VIGIL_BUILD_TESTS)
 endif()
 if(VIGIL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(VIGIL_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -127,6 +127,7 @@ std::optional<std::string> Scenario::validate() const {
     if (f.kind == Fault::Kind::kMeasurementDelay && (!std::isfinite(f.delay) || !(f.delay > 0.0)))
       return key + "delay = " + num(f.delay) + " s must be finite and > 0";
   }
+  if (auto why = variations.validate()) return why;
   return check_schedule(*this);
 }
 
