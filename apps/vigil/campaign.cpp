@@ -154,7 +154,8 @@ void print_summary(const mission::CampaignSummary& s, const CampaignOptions& o) 
   std::printf("  %-32s %lld samples, %lld violations, %lld uncertified pieces flown\n",
               "dense re-check (certified pieces)", s.dense_samples, s.dense_violations,
               s.uncertified_pieces);
-  std::printf("  worst certified margins (value, seed):\n");
+  std::printf(
+      "  worst certified margins (value, seed; missions whose flown pieces all certified):\n");
   for (const auto& w : s.worst) {
     std::printf("    %-30s", w.what.c_str());
     for (const auto& [v, seed] : w.cases)
