@@ -179,8 +179,14 @@ TEST(IoFuzz, MissionReaderAcceptsOrRejectsClearly) {
   ASSERT_GE(files.size(), 2u);
   vigil::Rng rng(20261213, 2);
   int accepted = 0, rejected = 0;
-  for (int k = 0; k < kMissionInputs; ++k) {
-    const std::string input = mutate(files[static_cast<std::size_t>(k) % files.size()], files, rng);
+  // The corpus files as they are first (its valid missions must read, its bad ones must not),
+  // then the mutations: the accepting path is exercised even in the sanitizer build's short run,
+  // where few mutated missions stay valid.
+  const int n = static_cast<int>(files.size());
+  for (int k = 0; k < n + kMissionInputs; ++k) {
+    const std::string input =
+        k < n ? files[static_cast<std::size_t>(k)]
+              : mutate(files[static_cast<std::size_t>(k - n) % files.size()], files, rng);
     try {
       const auto r = io::parse_mission(input, "fuzz.json");
       ASSERT_FALSE(r.scenario.validate()) << "input " << k;
