@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "../io/internal.hpp"  // kind_name: the names mission.json uses
 #include "assets.hpp"
 
 namespace vigil::replay {
@@ -16,6 +17,7 @@ namespace vigil::replay {
 namespace {
 
 using Json = nlohmann::ordered_json;
+using io::detail::kind_name;
 
 constexpr const char* kSchema = "vigil.replay/1";
 /// Upper bound on the samples of one series: keeps a mistyped period from building a huge page.
@@ -50,18 +52,6 @@ std::vector<double> sample_times(double duration, double period) {
   }
   if (times.back() < duration) times.push_back(duration);
   return times;
-}
-
-const char* kind_name(mission::PieceKind k) {
-  switch (k) {
-    case mission::PieceKind::kFlight:
-      return "flight";
-    case mission::PieceKind::kMonitoring:
-      return "monitoring";
-    case mission::PieceKind::kFallback:
-      return "fallback";
-  }
-  return "unknown";
 }
 
 /// Control points at full precision: the page evaluates the same polynomial as the library.
