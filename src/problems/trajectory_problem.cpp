@@ -82,6 +82,9 @@ std::optional<std::string> FormulationOptions::validate() const {
            " must lie in [1, 64]";
   if (!(backoff >= 0.0 && backoff < 0.1))
     return "FormulationOptions.backoff = " + num(backoff) + " must lie in [0, 0.1)";
+  if (!(end_speed_horizon >= 0.0) || !std::isfinite(end_speed_horizon))
+    return "FormulationOptions.end_speed_horizon = " + num(end_speed_horizon) +
+           " s must be finite and >= 0";
   if (!(screening_margin >= 0.0))
     return "FormulationOptions.screening_margin = " + num(screening_margin) +
            " m must be >= 0 (infinity: no screening)";
@@ -167,8 +170,8 @@ class ProblemBuilder {
       add_refined(build, a, b, other, radius);
   }
 
-  /// Lays out the control points: fixed start (c0, c1, c2); for a flight also the fixed end and
-  /// the end-line parameter; every other control point free.
+  /// Lays out the control points: fixed start (c0, c1, c2); for a flight also the fixed end
+  /// (c_{n−2}, c_{n−1}, c_n); every other control point free.
   void layout(const std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& end_state,
               double end_turn_rate) {
     const int n = p_.degree_;
@@ -180,7 +183,7 @@ class ProblemBuilder {
       throw std::invalid_argument(
           "FormulationOptions.degree = " + std::to_string(n) +
           " leaves no free control point (need >= " + std::to_string(flight_ ? 6 : 3) + ")");
-    const int nx = 2 * nfree_points_ + (flight_ ? 1 : 0);
+    const int nx = 2 * nfree_points_;
     p_.nx_ = nx;
     Matrix ax = Matrix::Zero(nx + 1, n + 1), ay = Matrix::Zero(nx + 1, n + 1);
     auto fix = [&](int k, const Eigen::Vector2d& c) {
@@ -193,11 +196,10 @@ class ProblemBuilder {
     fix(0, c0);
     fix(1, c1);
     fix(2, c2);
-    // Variable order [x coordinates, end-line parameter μ (flight), y coordinates]: a factor
-    // built from one coordinate then depends on one contiguous range of x, which the evaluation
-    // of QuadraticFamily exploits (about half the work).
-    const int mu_index = flight_ ? nfree_points_ : -1;
-    const int y_first = nfree_points_ + (flight_ ? 1 : 0);
+    // Variable order [x coordinates, y coordinates]: a factor built from one coordinate then
+    // depends on one contiguous range of x, which the evaluation of QuadraticFamily exploits
+    // (about half the work).
+    const int y_first = nfree_points_;
     for (int j = 0; j < nfree_points_; ++j) {
       ax(j, 3 + j) = 1.0;
       ay(y_first + j, 3 + j) = 1.0;
@@ -205,18 +207,18 @@ class ProblemBuilder {
     if (flight_) {
       const Eigen::Vector2d e = end_state->first, v = end_state->second;
       const double vm = v.norm();
-      u_ = v / vm;
+      const Eigen::Vector2d u = v / vm;
       const Eigen::Vector2d cn1 = e - v * T / n;
       fix(n, e);
       fix(n - 1, cn1);
-      // c_{n−2} = c_{n−1} − μ u + κ u⊥: ṗ(tf) × p̈(tf) = vm · n(n−1)/T² · κ, so κ sets ω(tf).
+      // c_{n−2} = c_{n−1} − (vm T/n) u + κ u⊥: p̈(tf) = n(n−1)/T² · κ u⊥, so the hand-off is
+      // flown without tangential acceleration (the monitoring piece starts with it: a piece
+      // that still brakes or speeds up hard leaves the next one no feasible start, see
+      // FormulationOptions::end_speed_horizon) and ṗ(tf) × p̈(tf) = vm · n(n−1)/T² · κ sets ω(tf).
+      // A free tangential term (one more variable) certified 98.8 % instead of 98.5 % of the
+      // benchmark's random flights, but let certified flights end braking at 30 m/s².
       const double kappa = end_turn_rate * vm * T * T / (n * (n - 1.0));
-      const Eigen::Vector2d base = cn1 + kappa * perp(u_);
-      ax(nx, n - 2) = base.x();
-      ay(nx, n - 2) = base.y();
-      ax(mu_index, n - 2) = -u_.x();
-      ay(mu_index, n - 2) = -u_.y();
-      end_base_ = base;
+      fix(n - 2, cn1 - vm * T / n * u + kappa * perp(u));
     }
     p_.px_ = AffinePolynomial(std::move(ax), p_.t0_, p_.tf_);
     p_.py_ = AffinePolynomial(std::move(ay), p_.t0_, p_.tf_);
@@ -310,6 +312,37 @@ class ProblemBuilder {
       return out;
     };
     for (const auto& [a, bnd] : pieces(p_.t0_, p_.tf_)) add_refined(build, a, bnd, -1, 0.0);
+  }
+
+  /// End viability (FormulationOptions::end_speed_horizon): with v = ṗ(tf), a = p̈(tf) (the last
+  /// control points of ṗ and p̈) and H the horizon, ‖v + a τ‖², τ ∈ [0, H], has the Bernstein
+  /// coefficients ‖v‖², v·(v + aH), ‖v + aH‖²; the first is the piece's own end speed, the other
+  /// two are kept within [v_min², v_max²].
+  void add_end_speed_horizon() {
+    const double h = opt_.end_speed_horizon;
+    if (!(h > 0.0)) return;
+    auto last = [&](const AffinePolynomial& f) {
+      return AffinePolynomial(f.alpha().rightCols(1), p_.t0_, p_.tf_);
+    };
+    const AffinePolynomial dx = p_.px_.derivative(), dy = p_.py_.derivative();
+    const AffinePolynomial vx = last(dx), vy = last(dy);
+    const AffinePolynomial wx = vx + last(dx.derivative()) * h;
+    const AffinePolynomial wy = vy + last(dy.derivative()) * h;
+    const double vmin2 = limits_.speed_min * limits_.speed_min;
+    const double vmax2 = limits_.speed_max * limits_.speed_max;
+    const double b = opt_.backoff;
+    for (const QuadraticFamily& s : {QuadraticFamily::sum_of_products({{vx, wx}, {vy, wy}}),
+                                     QuadraticFamily::sum_of_products({{wx, wx}, {wy, wy}})}) {
+      QuadraticFamily lo = s;
+      lo.add_constant(-vmin2 * (1.0 + b));
+      lo *= 1.0 / vmax2;
+      add(ConstraintKind::kSpeedMin, lo);
+      QuadraticFamily hi = s;
+      hi *= -1.0;
+      hi.add_constant(vmax2 * (1.0 - b));
+      hi *= 1.0 / vmax2;
+      add(ConstraintKind::kSpeedMax, hi);
+    }
   }
 
   /// ‖p − q‖² ≥ r² on the overlap of [t0, tf] with q's interval. Built when the problem is
@@ -540,8 +573,6 @@ class ProblemBuilder {
   std::vector<Eigen::Matrix2Xd> alternative_points_;
   bool flight_ = false;
   int nfree_points_ = 0;
-  Eigen::Vector2d u_ = Eigen::Vector2d::UnitX();
-  Eigen::Vector2d end_base_ = Eigen::Vector2d::Zero();
 };
 
 TrajectoryProblem make_flight_problem(const FlightSpec& spec, const FormulationOptions& options) {
@@ -610,6 +641,7 @@ TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
   ProblemBuilder b(options, spec.start, spec.tf, spec.limits);
   b.layout(std::nullopt, 0.0);
   b.add_dynamics();
+  b.add_end_speed_horizon();
   b.add_clearance(ConstraintKind::kNoFly, spec.target, spec.no_fly_radius, -1);
   for (size_t i = 0; i < spec.others.size(); ++i)
     b.add_clearance(ConstraintKind::kSeparation, spec.others[i].trajectory,
@@ -899,8 +931,7 @@ Vector TrajectoryProblem::decision_from(const Curve2d& reference) const {
     throw std::invalid_argument("TrajectoryProblem::decision_from: reference degree " +
                                 std::to_string(reference.degree()) +
                                 " != " + std::to_string(degree_));
-  // Least squares on the affine map cp = A x + a (exact for the free control points; the
-  // end-line parameter of a flight is projected).
+  // Least squares on the affine map cp = A x + a (exact for the free control points).
   Matrix a(2 * (degree_ + 1), nx_);
   Vector rhs(2 * (degree_ + 1));
   for (int k = 0; k <= degree_; ++k) {

@@ -30,6 +30,31 @@ void expect_starts_at(const vp::Curve2d& p, const vp::UavState& s, const std::st
   EXPECT_LT((p.derivative_at(s.time, 2) - s.acceleration).norm(), 1e-8 * scale) << what;
 }
 
+/// The end of a monitoring piece leaves the next piece a feasible start: the speed extrapolated
+/// with the end acceleration stays within the limits for FormulationOptions::end_speed_horizon
+/// (sampled), and a piece planned from the end state has no fixed coefficient that breaks a speed
+/// or turn-rate bound.
+void expect_viable_end(const vp::Curve2d& p, const vp::Limits& limits, const std::string& what) {
+  const double h = vp::FormulationOptions{}.end_speed_horizon;
+  const Eigen::Vector2d v = p.derivative_at(p.tf(), 1), a = p.derivative_at(p.tf(), 2);
+  for (int k = 0; k <= 100; ++k) {
+    const double speed = (v + a * (h * k / 100.0)).norm();
+    EXPECT_GE(speed, limits.speed_min * (1.0 - 1e-9)) << what << " tau " << h * k / 100.0;
+    EXPECT_LE(speed, limits.speed_max * (1.0 + 1e-9)) << what << " tau " << h * k / 100.0;
+  }
+  vp::MonitoringSpec next;
+  next.start = vp::UavState::on(p, p.tf());
+  next.tf = p.tf() + 20.0;
+  vp::Curve2d::ControlPoints far(2, 1);
+  far.col(0) = p(p.tf()) + Eigen::Vector2d(1e4, 0.0);  // no clearance or camera in the way
+  next.target = vp::Curve2d(far, next.start.time, next.tf);
+  next.keep_in_view = false;
+  next.limits = limits;
+  const vp::TrajectoryProblem problem = vp::make_monitoring_problem(next);
+  for (const auto& sv : problem.start_violations())
+    ADD_FAILURE() << what << ": the next piece's start violates " << vp::to_string(sv.kind);
+}
+
 struct Tally {
   int success = 0, previous = 0, safe = 0, unsafe = 0;
 };
@@ -78,13 +103,20 @@ TEST(PlannerRandom, SuccessesAreSafeAndEverythingElseFallsBackSafely) {
       EXPECT_LT((r.trajectory(f.tf) - end).norm(), 1e-8 * (1 + end.norm())) << what;
       EXPECT_LT((r.trajectory.derivative_at(f.tf, 1) - f.monitoring_speed * u).norm(), 1e-8)
           << what;
+      // ...without tangential acceleration, so the monitoring piece can start within the speed
+      // limits (the turn at the line-of-sight rate is the acceleration's normal part).
+      const Eigen::Vector2d v = r.trajectory.derivative_at(f.tf, 1);
+      EXPECT_LT(std::abs(v.dot(r.trajectory.derivative_at(f.tf, 2))), 1e-7 * v.squaredNorm())
+          << what;
     }
   }
   for (int i = 0; i < kMonitoring; ++i) {
     const vp::MonitoringSpec m = vt::random_monitoring(rng);
     const PlanResult r = planner.plan_monitoring(m);
-    check(r, m.target, m.others, m.limits, m.no_fly_radius, m.camera_half_angle, m.start,
-          "monitoring " + std::to_string(i), monitoring);
+    const std::string what = "monitoring " + std::to_string(i);
+    check(r, m.target, m.others, m.limits, m.no_fly_radius, m.camera_half_angle, m.start, what,
+          monitoring);
+    if (r.flyable()) expect_viable_end(r.trajectory, m.limits, what);
   }
   RecordProperty("scheduled_flight_successes", scheduled.success);
   RecordProperty("arbitrary_flight_successes", arbitrary.success);

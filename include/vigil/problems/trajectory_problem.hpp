@@ -46,7 +46,7 @@ using bernstein::Curve2d;
 /// Formulation choices shared by both problems.
 struct FormulationOptions {
   /// Degree n of each trajectory piece (≥ 6 for a flight: 3 start + 3 end control points and at
-  /// least one free). Default 10: the flight then has 11 free scalars, the monitoring piece 16.
+  /// least one free). Default 10: the flight then has 10 free scalars, the monitoring piece 16.
   int degree = 10;
   /// Equal sub-intervals on which each constraint's coefficients are imposed (≥ 1). More pieces:
   /// less conservatism, more constraints. Default 4.
@@ -66,6 +66,13 @@ struct FormulationOptions {
   /// solves again, so the result satisfies every constraint either way; screening only saves the
   /// work of constraints that stay inactive. Default 15 m.
   double screening_margin = 15.0;
+  /// End viability of a monitoring piece, s (≥ 0; 0: off): the speed extrapolated from tf with
+  /// the end acceleration, ‖ṗ(tf) + p̈(tf) τ‖ for τ ∈ [0, H], must stay within [v_min, v_max]
+  /// (its Bernstein coefficients, so for every τ). The next flight starts with this velocity and
+  /// acceleration: a piece that ends at a speed bound still moving towards it, or braking or
+  /// speeding up harder than a piece of this degree can undo, leaves it no feasible start. (A
+  /// flight ends at v_m without tangential acceleration.) Default 0.5 s.
+  double end_speed_horizon = 0.5;
 
   std::optional<std::string> validate() const;
 };
@@ -165,8 +172,8 @@ class TrajectoryProblem final : public solver::Problem {
 
   /// The trajectory whose free control points are x.
   Curve2d trajectory(const Eigen::Ref<const Vector>& x) const;
-  /// The decision vector that reproduces `reference`'s free control points (for a flight, the
-  /// end-line parameter is projected); `reference` must be of this problem's degree and interval.
+  /// The decision vector that reproduces `reference`'s free control points; `reference` must be
+  /// of this problem's degree and interval.
   Vector decision_from(const Curve2d& reference) const;
   /// The decision vector whose trajectory fits the points (columns) at the given times best in
   /// the least-squares sense.
