@@ -151,6 +151,11 @@ void print_summary(const mission::CampaignSummary& s, const CampaignOptions& o) 
       "previous kept: %d\n",
       "fallbacks flown", f.flight_safe, f.flight_no_safe_plan, f.monitoring_safe,
       f.monitoring_no_safe_plan, f.previous_kept);
+  // By cause, most frequent first.
+  std::vector<std::pair<std::string, int>> causes(f.by_cause.begin(), f.by_cause.end());
+  std::stable_sort(causes.begin(), causes.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  for (const auto& [cause, n] : causes) std::printf("    %-62s %d\n", cause.c_str(), n);
   std::printf("  %-32s %lld samples, %lld violations, %lld uncertified pieces flown\n",
               "dense re-check (certified pieces)", s.dense_samples, s.dense_violations,
               s.uncertified_pieces);

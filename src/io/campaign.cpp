@@ -1,5 +1,6 @@
 // Campaign JSON lines ("vigil.campaign/1", docs/campaign.md): one mission per line.
 #include <cstdio>
+#include <map>
 
 #include "internal.hpp"
 
@@ -16,6 +17,12 @@ std::string hex(std::uint64_t v) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
   return buf;
+}
+
+Json by_cause_json(const std::map<std::string, int>& by_cause) {
+  Json j = Json::object();
+  for (const auto& [cause, n] : by_cause) j[cause] = n;
+  return j;
 }
 
 /// Typed access to one parsed line, naming the key in every message.
@@ -131,6 +138,7 @@ std::string campaign_line(const mission::CampaignRecord& r, std::uint64_t finger
     f["monitoring_safe"] = r.fallbacks.monitoring_safe;
     f["monitoring_no_safe_plan"] = r.fallbacks.monitoring_no_safe_plan;
     f["previous_kept"] = r.fallbacks.previous_kept;
+    f["by_cause"] = by_cause_json(r.fallbacks.by_cause);
     j["fallbacks"] = std::move(f);
     Json gaps = Json::array();
     for (const auto& x : r.gaps) {
@@ -143,6 +151,7 @@ std::string campaign_line(const mission::CampaignRecord& r, std::uint64_t finger
       e["stage"] = x.stage;
       e["fallback"] = x.fallback;
       e["cause"] = x.cause;
+      e["blocked"] = x.blocked;
       e["planned_at"] = number(x.planned_at);
       e["target_speed"] = number(x.target_speed);
       e["target_turn_rate"] = number(x.target_turn_rate);
@@ -234,6 +243,12 @@ mission::CampaignRecord parse_campaign_line(const std::string& line, const std::
   c.fallbacks.monitoring_safe = r.small(f, "fallbacks", "monitoring_safe");
   c.fallbacks.monitoring_no_safe_plan = r.small(f, "fallbacks", "monitoring_no_safe_plan");
   c.fallbacks.previous_kept = r.small(f, "fallbacks", "previous_kept");
+  if (f.is_object() && f.contains("by_cause")) {  // absent from files of earlier versions
+    const auto& b = f["by_cause"];
+    if (!b.is_object()) r.fail("fallbacks.by_cause", "expected an object");
+    for (const auto& [cause, n] : b.items())
+      c.fallbacks.by_cause[cause] = r.small(b, "fallbacks.by_cause", cause.c_str());
+  }
   const auto& gaps = r.field(j, "", "gaps");
   if (!gaps.is_array()) r.fail("gaps", "expected an array");
   for (std::size_t k = 0; k < gaps.size(); ++k) {
@@ -248,6 +263,7 @@ mission::CampaignRecord parse_campaign_line(const std::string& line, const std::
     x.stage = r.text(e, p, "stage");
     x.fallback = r.text(e, p, "fallback");
     x.cause = r.text(e, p, "cause");
+    if (e.is_object() && e.contains("blocked")) x.blocked = r.text(e, p, "blocked");
     x.planned_at = r.num(e, p, "planned_at");
     x.target_speed = r.num(e, p, "target_speed");
     x.target_turn_rate = r.num(e, p, "target_turn_rate");
@@ -292,6 +308,7 @@ std::string campaign_summary_json(const mission::CampaignSummary& s) {
   f["monitoring_safe"] = s.fallbacks.monitoring_safe;
   f["monitoring_no_safe_plan"] = s.fallbacks.monitoring_no_safe_plan;
   f["previous_kept"] = s.fallbacks.previous_kept;
+  f["by_cause"] = by_cause_json(s.fallbacks.by_cause);
   j["fallbacks"] = std::move(f);
   j["dense_samples"] = s.dense_samples;
   j["dense_violations"] = s.dense_violations;

@@ -58,6 +58,11 @@ Json piece_json(const mission::Piece& p) {
   j["certificate"] = certificate_json(p.certificate);
   j["entry_angle"] = number(p.entry_angle);
   j["replan"] = p.replan;
+  j["message"] = p.message;
+  Json blocked = Json::array();
+  for (const auto k : p.blocked_by) blocked.push_back(problems::to_string(k));
+  j["blocked_by"] = std::move(blocked);
+  j["start_violated"] = p.start_violated;
   Json pred = Json::object();
   pred["t0"] = number(p.prediction.t0());
   pred["tf"] = number(p.prediction.tf());
@@ -255,6 +260,20 @@ class Reader {
     piece.certificate = certificate(field(e, p, "certificate"), join(p, "certificate"));
     piece.entry_angle = finite(e, p, "entry_angle");
     piece.replan = boolean(e, p, "replan");
+    // The planner's account (absent from files written before it was recorded).
+    if (e.contains("message")) piece.message = text(e["message"], join(p, "message"));
+    if (e.contains("blocked_by")) {
+      const std::string bp = join(p, "blocked_by");
+      const auto& blocked = array(e["blocked_by"], bp);
+      for (std::size_t k = 0; k < blocked.size(); ++k) {
+        const std::string& s = text(blocked[k], at(bp, k));
+        const auto kind = detail::parse_constraint(s);
+        if (!kind) fail(at(bp, k), "unknown constraint kind '" + s + "'");
+        piece.blocked_by.push_back(*kind);
+      }
+    }
+    if (e.contains("start_violated"))
+      piece.start_violated = boolean(e["start_violated"], join(p, "start_violated"));
     const std::string pp = join(p, "prediction");
     const auto& pred = field(e, p, "prediction");
     piece.prediction = curve(pred, pp);

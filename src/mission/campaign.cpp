@@ -144,6 +144,19 @@ struct Cancelled {};
 
 }  // namespace
 
+std::string blocked_text(const Piece& piece) {
+  if (piece.blocked_by.empty()) return "no candidate";
+  std::string kinds;
+  for (const auto k : piece.blocked_by)
+    kinds += (kinds.empty() ? "" : ", ") + std::string(problems::to_string(k));
+  return (piece.start_violated ? "start state violates " : "not certified: ") + kinds;
+}
+
+std::string fallback_cause(const Piece& piece) {
+  return std::string(piece.intended == PieceKind::kFlight ? "flight " : "monitoring ") +
+         fallback_name(piece.status) + ": " + blocked_text(piece);
+}
+
 std::vector<CoverageGap> coverage_gaps(const MissionResult& r, const target::TargetMotion& motion) {
   const Scenario& s = r.scenario;
   const int m = static_cast<int>(r.uavs.size());
@@ -223,6 +236,12 @@ std::vector<CoverageGap> coverage_gaps(const MissionResult& r, const target::Tar
                  " was found (target at most " + num(g.target_speed) + " m/s, " +
                  num(g.target_turn_rate) + " rad/s)";
       }
+      g.blocked = blocked_text(*failed);
+      detail += "; " + g.blocked;
+      if (std::find(failed->blocked_by.begin(), failed->blocked_by.end(),
+                    problems::ConstraintKind::kNoFly) != failed->blocked_by.end())
+        detail += " (no-fly radius " + num(s.monitoring.no_fly_radius) + " m + " +
+                  num(failed->prediction_error) + " m prediction uncertainty)";
       // How the solver runs of the failing plan ended (the attempts before the fallback).
       std::map<std::string, int> ends;
       for (const SolveEntry& e : r.solves)
@@ -396,6 +415,7 @@ std::optional<CampaignRecord> run_campaign_mission(const Scenario& base, std::ui
         const bool safe = p.status == planner::PlanStatus::kFallbackSafe;
         (flight ? (safe ? rec.fallbacks.flight_safe : rec.fallbacks.flight_no_safe_plan)
                 : (safe ? rec.fallbacks.monitoring_safe : rec.fallbacks.monitoring_no_safe_plan))++;
+        ++rec.fallbacks.by_cause[fallback_cause(p)];
       }
     rec.gaps = coverage_gaps(r, motion);
     rec.dense = dense_recheck(r, a, dense_step);
@@ -458,6 +478,7 @@ CampaignSummary summarize(std::vector<CampaignRecord> records, int worst) {
     s.fallbacks.monitoring_safe += r.fallbacks.monitoring_safe;
     s.fallbacks.monitoring_no_safe_plan += r.fallbacks.monitoring_no_safe_plan;
     s.fallbacks.previous_kept += r.fallbacks.previous_kept;
+    for (const auto& [cause, n] : r.fallbacks.by_cause) s.fallbacks.by_cause[cause] += n;
     s.dense_samples += r.dense.samples;
     s.dense_violations += r.dense.violations;
     s.uncertified_pieces += r.dense.uncertified;

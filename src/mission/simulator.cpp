@@ -369,6 +369,9 @@ class Simulation {
     p.prediction = pred.curve;
     p.prediction_error = pred.error_bound;
     p.replan = replan;
+    p.message = std::move(r.message);
+    p.blocked_by = std::move(r.blocked_by);
+    p.start_violated = r.start_violated;
     auto& pieces = result_.uavs[static_cast<size_t>(i)];
     if (u.current >= 0) pieces[static_cast<size_t>(u.current)].flown_to = t;
     pieces.push_back(std::move(p));

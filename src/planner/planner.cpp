@@ -51,6 +51,31 @@ bool dynamics_hold(const Certificate& c) {
   return true;
 }
 
+/// The kinds of the checks of `c` that are not satisfied, each once, in check order.
+std::vector<problems::ConstraintKind> failing_kinds(const Certificate& c) {
+  std::vector<problems::ConstraintKind> out;
+  for (const auto& k : c.checks)
+    if (k.verdict != bernstein::Verdict::kSatisfied &&
+        std::find(out.begin(), out.end(), k.kind) == out.end())
+      out.push_back(k.kind);
+  return out;
+}
+
+/// The kinds of a problem's start violations, each once.
+std::vector<problems::ConstraintKind> start_kinds(const TrajectoryProblem& p) {
+  std::vector<problems::ConstraintKind> out;
+  for (const auto& v : p.start_violations())
+    if (std::find(out.begin(), out.end(), v.kind) == out.end()) out.push_back(v.kind);
+  return out;
+}
+
+/// "a, b, c" of the kinds' names.
+std::string kind_list(const std::vector<problems::ConstraintKind>& kinds) {
+  std::string s;
+  for (const auto k : kinds) s += (s.empty() ? "" : ", ") + std::string(problems::to_string(k));
+  return s;
+}
+
 /// Candidate ordering when nothing certifies: the one whose tightest check fails least.
 double badness(const Certificate& c) {
   const auto* t = c.tightest();
@@ -237,6 +262,11 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
                               const std::optional<Curve2d>& previous, const CertificateSpec& spec,
                               const std::string& what, std::optional<Candidate>& best,
                               PlanResult& out) {
+  if (!out.start_violated && best) {
+    out.blocked_by = failing_kinds(best->certificate);
+    if (!out.blocked_by.empty())
+      out.message += "not certified: " + kind_list(out.blocked_by) + "; ";
+  }
   if (previous) {
     Certificate cert = problems::certify(*previous, spec);
     if (cert.holds) {
@@ -380,8 +410,9 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
       angle_index = want_angle;
     }
     if (!problem->start_violations().empty()) {
-      const auto& v = problem->start_violations().front();
-      out.message = std::string("start state violates ") + problems::to_string(v.kind) + "; ";
+      out.start_violated = true;
+      out.blocked_by = start_kinds(*problem);
+      out.message = "start state violates " + kind_list(out.blocked_by) + "; ";
       break;  // no entry angle changes the start
     }
     const Eigen::VectorXd x0 = variant < 0    ? problem->decision_from(*warm_start)
@@ -460,8 +491,9 @@ PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
       consider(std::move(c));
     }
   } else {
-    const auto& v = problem.start_violations().front();
-    out.message = std::string("start state violates ") + problems::to_string(v.kind) + "; ";
+    out.start_violated = true;
+    out.blocked_by = start_kinds(problem);
+    out.message = "start state violates " + kind_list(out.blocked_by) + "; ";
   }
   impl_->fall_back(options_, spec.start, spec.tf, spec.target, spec.no_fly_radius, spec.limits,
                    spec.others, previous, cspec, "monitoring piece", best, out);

@@ -206,12 +206,23 @@ TEST(Campaign, RandomisedCampaignIsSafeAndExplainsEveryMiss) {
       EXPECT_NE(g.fallback, "none") << g.reason;
       EXPECT_TRUE(g.stage == "flight" || g.stage == "monitoring") << g.reason;
       EXPECT_FALSE(g.reason.empty());
+      EXPECT_FALSE(g.blocked.empty()) << g.reason;  // what the planner could not certify
     }
+    // Every fallback flown has its cause.
+    int by_cause = 0;
+    for (const auto& [cause, n] : r.fallbacks.by_cause) {
+      EXPECT_NE(cause.find(": "), std::string::npos) << cause;
+      by_cause += n;
+    }
+    EXPECT_EQ(by_cause, r.fallbacks.total());
     // The gaps add up to what the coverage misses.
     const double t1 = base.monitoring.first_start, T = base.duration;
     EXPECT_NEAR(missed, (1.0 - r.metrics.coverage) * (T - t1), 1e-6);
   }
   EXPECT_GT(flown, 0);
+  // Every piece ends in a state the next piece can start from (FormulationOptions::
+  // end_speed_horizon, the flights' steady hand-off), so no mission stops.
+  EXPECT_EQ(failed, 0);
   RecordProperty("flown", flown);
   RecordProperty("failed", failed);
   RecordProperty("gaps", gaps);

@@ -479,6 +479,11 @@ vm::MissionResult hand_built_mission() {
   replan.t0 = replan.planned_at = replan.flown_from = 2.0;
   replan.flown_to = 30.0;
   replan.replan = true;
+  replan.status = vigil::planner::PlanStatus::kFallbackSafe;
+  replan.kind = vm::PieceKind::kFallback;
+  replan.message = "start state violates camera, no_fly; \"quoted\"";
+  replan.blocked_by = {vp::ConstraintKind::kCamera, vp::ConstraintKind::kNoFly};
+  replan.start_violated = true;
   replan.trajectory = curve({{6.0, 0.0}, {7.0, 0.5}, {8.0, 1.0}}, 2.0, 30.0);
   replan.prediction = curve({{28.0, 25.0}, {112.0, 25.0}}, 2.0, 30.0);
   r.uavs[0].push_back(replan);
@@ -614,6 +619,9 @@ TEST(IoMission, JsonRoundTripIsExact) {
       expect_same_curve(a.prediction, b.prediction);
       EXPECT_EQ(a.prediction_error, b.prediction_error);
       EXPECT_EQ(a.replan, b.replan);
+      EXPECT_EQ(a.message, b.message);
+      EXPECT_EQ(a.blocked_by, b.blocked_by);
+      EXPECT_EQ(a.start_violated, b.start_violated);
     }
   }
   ASSERT_EQ(back.measurements.size(), r.measurements.size());
@@ -690,6 +698,24 @@ TEST(IoMission, BadMissionFiles) {
   EXPECT_NE(m.find("scenario.uav.limits.speed_mx"), std::string::npos) << m;
   m = error(replaced("\"control_points\": [", "\"control_points\": [[1, 2, 3], "));
   EXPECT_NE(m.find("uavs[0].pieces[0].control_points[0]"), std::string::npos) << m;
+  {
+    std::string bad = good;
+    const auto list = bad.find("\"camera\"", bad.find("\"blocked_by\": [\""));
+    ASSERT_NE(list, std::string::npos);
+    bad.replace(list, 8, "\"lens\"");
+    m = error(bad);
+  }
+  EXPECT_NE(m.find("uavs[0].pieces[1].blocked_by[0]"), std::string::npos) << m;
+  EXPECT_NE(m.find("'lens'"), std::string::npos) << m;
+  // Files written before the planner's account was recorded still read.
+  std::string old = good;
+  for (const char* key : {"message", "blocked_by", "start_violated"}) {
+    const auto at = old.find(std::string("\"") + key + "\"");
+    ASSERT_NE(at, std::string::npos) << key;
+    const auto line = old.rfind('\n', at);
+    old.erase(line, old.find('\n', at) - line);
+  }
+  EXPECT_NO_THROW(io::parse_mission(old, "old.json"));
 }
 
 // ---- CSV and files -----------------------------------------------------------------------------

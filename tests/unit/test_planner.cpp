@@ -123,10 +123,31 @@ TEST(Planner, ImpossibleFlightEndsInACertifiedFallbackOrNothingFlyable) {
   }
   EXPECT_EQ(r.status, vl::PlanStatus::kFallbackSafe) << r.message;
   EXPECT_GE(r.solves.size(), 2u);
+  // What blocked the flight is reported: the constraints its best candidate did not certify.
+  EXPECT_FALSE(r.start_violated);
+  EXPECT_FALSE(r.blocked_by.empty()) << r.message;
+  EXPECT_NE(r.message.find("not certified: "), std::string::npos) << r.message;
   // A previous certified plan is preferred to the safe piece.
   const auto keep = planner.plan_flight(f, std::nullopt, r.trajectory);
   EXPECT_EQ(keep.status, vl::PlanStatus::kFallbackPrevious) << keep.message;
   EXPECT_TRUE(keep.certificate.holds);
+}
+
+TEST(Planner, AStartInsideTheNoFlyZoneIsReportedAsTheBlockingConstraint) {
+  vl::Planner planner;
+  vp::FlightSpec f = flight_from({197.0, 0.0}, 60.0, target_line({200, 0}, 0.0, 0.0), kPi);
+  const auto r = planner.plan_flight(f);
+  EXPECT_NE(r.status, vl::PlanStatus::kSuccess);
+  EXPECT_TRUE(r.start_violated);
+  ASSERT_EQ(r.blocked_by.size(), 1u) << r.message;
+  EXPECT_EQ(r.blocked_by.front(), vp::ConstraintKind::kNoFly);
+  EXPECT_EQ(r.message.rfind("start state violates no_fly", 0), 0u) << r.message;
+  // A successful plan reports nothing.
+  const auto ok =
+      planner.plan_flight(flight_from({0.0, 0.0}, 60.0, target_line({200, 0}, 0.0, 0.0), kPi));
+  EXPECT_EQ(ok.status, vl::PlanStatus::kSuccess) << ok.message;
+  EXPECT_TRUE(ok.blocked_by.empty());
+  EXPECT_FALSE(ok.start_violated);
 }
 
 TEST(Planner, InvalidInputIsReportedNotThrown) {

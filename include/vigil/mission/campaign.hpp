@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,11 +44,19 @@ struct CoverageGap {
   /// entry-angle draw deems comfortable), "no_certified_plan" (none of these: the planner found no
   /// certified piece), "unexplained" (no fallback was flown for the window).
   std::string cause;
+  /// What blocked the failing plan, from the planner (Piece::blocked_by): "start state violates
+  /// camera", "not certified: no_fly, separation", or "no candidate" (no solve returned a point).
+  std::string blocked;
   double target_speed = 0.0;      ///< m/s, the true target's highest speed over the failing plan
   double target_turn_rate = 0.0;  ///< rad/s, its highest |turn rate| there
   /// One sentence with the above, for people.
   std::string reason;
 };
+
+/// What blocked a piece the planner did not certify as asked (see CoverageGap::blocked).
+std::string blocked_text(const Piece& piece);
+/// "<flight|monitoring> <fallback_safe|no_safe_plan>: <blocked_text>" of a fallback piece.
+std::string fallback_cause(const Piece& piece);
 
 /// Every window (slot) of the mission with less than full coverage, with its reason. Empty when
 /// the coverage is 1.
@@ -77,6 +86,9 @@ struct FallbackCounts {
   int flight_safe = 0, flight_no_safe_plan = 0;          ///< flights
   int monitoring_safe = 0, monitoring_no_safe_plan = 0;  ///< monitoring pieces
   int previous_kept = 0;  ///< replans that kept the certified piece being flown
+  /// Fallbacks flown by cause (`fallback_cause`): "flight fallback_safe: not certified:
+  /// separation", "monitoring no_safe_plan: start state violates no_fly", … → count.
+  std::map<std::string, int> by_cause;
   int total() const {
     return flight_safe + flight_no_safe_plan + monitoring_safe + monitoring_no_safe_plan;
   }

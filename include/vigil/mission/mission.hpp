@@ -96,6 +96,12 @@ struct Piece {
   Curve2d prediction;
   double prediction_error = 0.0;
   bool replan = false;  ///< planned by the replanning trigger (not at the piece's nominal start)
+  /// The planner's account (planner::PlanResult): its message, and for anything but a success
+  /// the constraints that blocked the requested piece, already violated by the start state
+  /// (`start_violated`) or not certified by the best candidate.
+  std::string message;
+  std::vector<problems::ConstraintKind> blocked_by;
+  bool start_violated = false;
 };
 
 /// One solver run (retries and fallbacks included).

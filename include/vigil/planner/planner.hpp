@@ -89,6 +89,12 @@ struct PlanResult {
   double wall_time = 0.0;    ///< s, everything: building, solving, certifying
   double entry_angle = 0.0;  ///< rad, of the returned flight
   std::vector<SolveRecord> solves;
+  /// Why the requested piece was not certified (empty on success): the constraints the start
+  /// state already violates (`start_violated`), else those the least-bad candidate of the
+  /// requested problem failed to certify (empty when no solve returned a point, e.g. an injected
+  /// solver failure).
+  std::vector<problems::ConstraintKind> blocked_by;
+  bool start_violated = false;
 
   bool flyable() const {
     return status == PlanStatus::kSuccess || status == PlanStatus::kFallbackPrevious ||
