@@ -297,11 +297,13 @@ Scene build_map(const mission::MissionResult& result, const target::TargetMotion
     bool found = false;
     for (const auto& [x, y] : cands) {
       // Points the legend should not cover, in device units.
-      const double sx = plot.w / x.span(), sy = plot.h / y.span();
+      // (Plain copies of the bounds: clang 14, which builds the fuzz targets, cannot capture a
+      // structured binding in a lambda.)
+      const double sx = plot.w / x.span(), sy = plot.h / y.span(), x_lo = x.lo, y_hi = y.hi;
       std::vector<double> pts;
       const auto dev = [&](double px, double py) {
-        pts.push_back(plot.x + (px - x.lo) * sx);
-        pts.push_back(plot.y + (y.hi - py) * sy);
+        pts.push_back(plot.x + (px - x_lo) * sx);
+        pts.push_back(plot.y + (y_hi - py) * sy);
       };
       for (const auto& xy : seg_xy)
         for (std::size_t j = 0; j + 1 < xy.size(); j += 2) dev(xy[j], xy[j + 1]);

@@ -367,8 +367,9 @@ TEST(CurveRestrict, RejectsBadSubIntervalsNamingThem) {
   const std::pair<double, double> bad[] = {{999.0, 1001.0},  {1000.5, 1002.5}, {1001.0, 1001.0},
                                            {1001.5, 1000.5}, {kNaN, 1001.0},   {1000.5, kNaN},
                                            {-kInf, kInf}};
-  for (const auto& [lo, hi] : bad) {
-    const std::string why = invalid_argument_message([&] { c.restrict(lo, hi); });
+  for (const auto& interval : bad) {  // (clang 14 cannot capture a structured binding)
+    const std::string why =
+        invalid_argument_message([&] { c.restrict(interval.first, interval.second); });
     EXPECT_TRUE(contains(why, "1000")) << why;
     EXPECT_TRUE(contains(why, "1002")) << why;
   }

@@ -13,7 +13,15 @@
 #include "vigil/problems/trajectory_problem.hpp"
 #include "vigil/solver/dense_interior_point.hpp"
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+// GCC says it builds with a sanitizer by __SANITIZE_ADDRESS__ / __SANITIZE_THREAD__, clang (the
+// sanitizer build, make asan) by __has_feature.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define VIGIL_SANITIZED_BUILD 1
+#endif
+#endif
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && \
+    !defined(VIGIL_SANITIZED_BUILD)
 #define VIGIL_COUNT_MALLOC 1
 namespace {
 std::atomic<bool> g_counting{false};

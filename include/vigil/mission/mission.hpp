@@ -33,6 +33,8 @@ class Schedule {
  public:
   Schedule(int uavs, double first_start, double window, double duration);
   int uavs() const { return uavs_; }
+  /// The end of the mission, T.
+  double duration() const { return duration_; }
   /// Number of slots that start before the end of the mission.
   int slots() const { return slots_; }
   double slot_start(int k) const { return first_start_ + k * window_; }
