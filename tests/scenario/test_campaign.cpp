@@ -165,8 +165,10 @@ TEST(Campaign, RandomisedCampaignIsSafeAndExplainsEveryMiss) {
   const vm::Scenario base = io::load_scenario(kCampaign);
   std::vector<vm::CampaignRecord> records(kMissions);
   {
-    std::vector<std::jthread> threads;
+    // `next` before `threads`: the threads join when `threads` is destroyed, and must still find
+    // `next` then (destroyed first, it was a stack-use-after-scope that clang's ASan reports).
     std::atomic<std::uint64_t> next{0};
+    std::vector<std::jthread> threads;
     for (int w = 0; w < 2; ++w)
       threads.emplace_back([&] {
         for (std::uint64_t k = next++; k < kMissions; k = next++)
