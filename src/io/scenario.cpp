@@ -1,5 +1,6 @@
 // Scenario files: YAML in (yaml-cpp), the resolved scenario out as JSON (nlohmann). The keys are
 // listed once, in kLevels; docs/scenario.md describes each.
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -78,37 +79,45 @@ const Level& level(std::string_view path) {
 }
 
 /// Edit distance (insertions, deletions, substitutions, adjacent transpositions), ignoring case.
+/// Three rolling rows of the table: O(|a|·|b|) time, O(|b|) memory and three allocations.
 int edit_distance(std::string_view a, std::string_view b) {
   const std::size_t n = a.size(), m = b.size();
-  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1, 0));
-  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
-  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
+  std::vector<int> before(m + 1), prev(m + 1), row(m + 1);  // rows i - 2, i - 1 and i
+  for (std::size_t j = 0; j <= m; ++j) prev[j] = static_cast<int>(j);
   const auto lower = [](char c) { return std::tolower(static_cast<unsigned char>(c)); };
   for (std::size_t i = 1; i <= n; ++i) {
+    row[0] = static_cast<int>(i);
     for (std::size_t j = 1; j <= m; ++j) {
       const int cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      row[j] = std::min({prev[j] + 1, row[j - 1] + 1, prev[j - 1] + cost});
       if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) &&
           lower(a[i - 2]) == lower(b[j - 1]))
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+        row[j] = std::min(row[j], before[j - 2] + 1);
     }
+    std::swap(before, prev);
+    std::swap(prev, row);
   }
-  return d[n][m];
+  return prev[m];
 }
 
 /// " (did you mean 'x'?)" for the nearest allowed key, or where the key belongs when it is one of
 /// another level's; empty when nothing is close.
 std::string suggestion(std::string_view key, const Level& here) {
+  // A key is close when at most `close` edits away. The distance is at least the difference of
+  // the lengths, so a key much longer or shorter than an allowed one is not compared with it
+  // (a long key, e.g. a run of garbage bytes, then costs nothing: the allowed keys are short).
+  const int close = std::max<int>(2, static_cast<int>(key.size()) / 3);
   std::string_view best;
   int best_distance = std::numeric_limits<int>::max();
   for (const auto k : here.keys) {
+    const std::size_t lo = std::min(key.size(), k.size()), hi = std::max(key.size(), k.size());
+    if (hi - lo > static_cast<std::size_t>(close)) continue;
     const int dist = edit_distance(key, k);
     if (dist < best_distance) {
       best_distance = dist;
       best = k;
     }
   }
-  const int close = std::max<int>(2, static_cast<int>(key.size()) / 3);
   if (best_distance <= close) return "; did you mean '" + std::string(best) + "'?";
   for (const Level& l : levels()) {
     if (l.path == here.path) continue;
@@ -335,9 +344,15 @@ class Mapping {
                      "expected a key, got " + describe(key));
       const std::string& name = key.Scalar();
       if (std::find(lvl.keys.begin(), lvl.keys.end(), name) == lvl.keys.end()) {
+        // A long key (the longest allowed one has 18 characters) is shortened as describe()
+        // shortens values, with its length; the line and column say where it is.
+        const bool long_key = name.size() > 40;
+        const std::string shown = long_key ? name.substr(0, 37) + "..." : name;
         reader_.fail(
-            &key, child_path(name),
-            "unknown key '" + name + "'; allowed " +
+            &key, child_path(shown),
+            "unknown key '" + shown + "'" +
+                (long_key ? " (" + std::to_string(name.size()) + " bytes)" : std::string()) +
+                "; allowed " +
                 (path_.empty() ? std::string("at the top level") : "under " + std::string(path_)) +
                 ": " + one_of(lvl.keys) + suggestion(name, lvl));
       }
@@ -732,6 +747,11 @@ mission::Scenario parse_scenario(const std::string& text, const Source& source) 
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's own message is "bad file"
+    throw InputError(reader.where(e.mark) +
+                     "YAML syntax error: lists and mappings nested deeper than the YAML reader's "
+                     "limit of " +
+                     std::to_string(e.depth()) + " levels (a scenario nests at most 5 deep)");
   } catch (const YAML::Exception& e) {
     throw InputError(reader.where(e.mark) + "YAML syntax error: " + e.msg);
   }

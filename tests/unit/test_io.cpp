@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -319,6 +320,43 @@ TEST(IoScenarioErrors, UnknownKeyNamesTheAllowedKeysAndTheNearestOne) {
                   {"uav.outer_radius", "belongs under monitoring"});
 }
 
+TEST(IoScenarioErrors, NearestKeySuggestionsKeepTheirEditDistance) {
+  // Transpositions, case, insertions and deletions count one edit each; a key is close when at
+  // most max(2, length / 3) edits away.
+  expect_mentions(error_of(edited("speed_max: 10", "spede_max: 10")), {"did you mean 'speed_max'"});
+  expect_mentions(error_of(edited("speed_max: 10", "SPEED_MAX_: 10")),
+                  {"did you mean 'speed_max'"});
+  expect_mentions(error_of(edited("speed_max: 10", "sped_mx: 10")), {"did you mean 'speed_max'"});
+  // Close to two keys: the first in the table's order wins.
+  expect_mentions(error_of(edited("speed_max: 10", "speed_m: 10")), {"did you mean 'speed_min'"});
+  const std::string far = error_of(edited("speed_max: 10", "velocity: 10"));
+  expect_mentions(far, {"unknown key 'velocity'"});
+  EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;
+}
+
+TEST(IoScenarioErrors, LongUnknownKeyIsRejectedQuicklyAndShownShortened) {
+  // A key of 10^6 bytes (an explicit key: YAML limits implicit ones to 1024 characters), like a
+  // fuzzer's run of garbage. The nearest-key search compares it with no allowed key (the edit
+  // distance is at least the difference of the lengths): it costs no more than reading it (about
+  // 0.1 s in the sanitizer build, where the full table, 10^6 rows allocated one by one for each
+  // of the 10 allowed keys, took seconds). The message shows its first 37 bytes and its length,
+  // not the whole key twice.
+  const std::string key(1000000, 'q');
+  const auto start = std::chrono::steady_clock::now();
+  const std::string m = error_of(std::string(kBase) + "? " + key + "\n: 1\n");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string shown = "unknown key '" + std::string(37, 'q') + "...' (1000000 bytes)";
+  expect_mentions(m, {"bad.yaml:", shown.c_str(), "allowed at the top level: name, seed"});
+  EXPECT_EQ(m.find("did you mean"), std::string::npos) << m.substr(0, 300);
+  EXPECT_LT(m.size(), 400u) << m.substr(0, 300);
+  EXPECT_LT(seconds, 3.0);
+  // Up to 40 bytes a key is shown whole.
+  const std::string whole = "unknown key '" + std::string(40, 'q') + "';";
+  expect_mentions(error_of(edited("speed_max: 10", std::string(40, 'q') + ": 10")),
+                  {"uav.limits.qqqq", whole.c_str()});
+}
+
 TEST(IoScenarioErrors, MissingRequiredKey) {
   expect_mentions(error_of(edited("duration: 120\n", "")), {"duration", "missing"});
   expect_mentions(error_of(edited("name: base\n", "")), {"name", "missing"});
@@ -409,6 +447,19 @@ TEST(IoScenarioErrors, YamlSyntaxErrorHasLineAndColumn) {
   const std::string n = error_of("name: x\n  bad indentation: [\n");
   expect_mentions(n, {"bad.yaml:", "YAML syntax error"});
   expect_mentions(error_of(""), {"empty"});
+}
+
+TEST(IoScenarioErrors, DeepNestingSaysSo) {
+  // yaml-cpp stops at 500 levels with the message "bad file"; the reader says what is wrong.
+  const std::string deep = std::string(600, '[') + std::string(600, ']');
+  const std::string m = error_of(edited("  camera: {half_angle: 0.1745}", "  camera: " + deep));
+  expect_mentions(m, {"bad.yaml:9:", "YAML syntax error: lists and mappings nested deeper",
+                      "limit of 500 levels", "at most 5 deep"});
+  EXPECT_EQ(m.find("bad file"), std::string::npos) << m;
+  // 100 levels are read, then refused by the key's type.
+  expect_mentions(error_of(edited("  camera: {half_angle: 0.1745}",
+                                  "  camera: " + std::string(100, '[') + std::string(100, ']'))),
+                  {"uav.camera", "expected a mapping"});
 }
 
 TEST(IoScenarioErrors, RangeAndConsistencyFromValidate) {
