@@ -40,9 +40,9 @@ if(VIGIL_WARNINGS_AS_ERRORS)
   target_compile_options(vigil_build_flags INTERFACE -Werror)
 endif()
 if(VIGIL_BUILD_FUZZERS)
-  # Coverage instrumentation for libFuzzer in every vigil translation unit (fuzz/CMakeLists.txt).
+  # The libFuzzer targets need the sanitizers (and clang); the library gets libFuzzer's coverage
+  # instrumentation below.
   set(VIGIL_SANITIZE "address,undefined")
-  target_compile_options(vigil_build_flags INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 if(VIGIL_SANITIZE)
   target_compile_options(vigil_build_flags INTERFACE -fsanitize=${VIGIL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -59,6 +59,19 @@ file(GLOB_RECURSE VIGIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sr
 list(FILTER VIGIL_SOURCES EXCLUDE REGEX "/src/solver/backends/")
 add_library(vigil ${VIGIL_SOURCES})
 add_library(vigil::vigil ALIAS vigil)
+if(VIGIL_BUILD_FUZZERS)
+  # Coverage feedback for libFuzzer (fuzz/) from the readers of outside input and the scenario's
+  # checks that they call. Only these: in the numeric kernels the instrumentation made the
+  # sanitizer build's tests up to 1.7 times slower (PlannerRandom: 140 s instead of 84 s with
+  # src/problems/quadratic.cpp alone instrumented), and the readers never reach them. The
+  # sanitizers themselves cover everything; without libFuzzer linked in (the tests, the tool) the
+  # sanitizer runtime's empty callbacks take the coverage calls.
+  file(GLOB VIGIL_FUZZ_COVERED CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp)
+  list(APPEND VIGIL_FUZZ_COVERED ${CMAKE_CURRENT_SOURCE_DIR}/src/mission/scenario.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mission/variations.cpp)
+  set_source_files_properties(${VIGIL_FUZZ_COVERED} PROPERTIES COMPILE_OPTIONS
+    -fsanitize=fuzzer-no-link)
+endif()
 target_include_directories(vigil PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

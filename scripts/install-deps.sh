@@ -24,6 +24,8 @@ packages=(
   libfontconfig-dev # figures: releasing the font caches at exit
   fonts-dejavu-core # the figures' font (DejaVu Sans)
   clang-format      # formatting check
+  clang             # the sanitizer build (make asan) and the libFuzzer targets (fuzz/)
+  libclang-rt-14-dev  # clang 14's runtimes: AddressSanitizer, UBSan, libFuzzer
   chromium          # the replay page's browser test (tests/browser)
   chromium-driver
 )
