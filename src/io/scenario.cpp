@@ -135,15 +135,19 @@ std::string suggestion(std::string_view key, const Level& here) {
 
 // ---- reading YAML nodes ------------------------------------------------------------------------
 
+/// `s` cut to 40 characters ("..." after the first 37) for a message.
+std::string shortened(std::string s) {
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
 /// A short description of a node's value for messages: 'text', a list of 3 items, a mapping.
 std::string describe(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing (null)";
   if (node.IsSequence())
     return "a list of " + std::to_string(node.size()) + (node.size() == 1 ? " item" : " items");
   if (node.IsMap()) return "a mapping";
-  std::string s = node.Scalar();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  return (node.Tag() == "!" ? "the string '" : "'") + s + "'";
+  return (node.Tag() == "!" ? "the string '" : "'") + shortened(node.Scalar()) + "'";
 }
 
 /// Reads one scenario document, remembering where each key was (for the messages of validate()).
@@ -346,8 +350,8 @@ class Mapping {
       if (std::find(lvl.keys.begin(), lvl.keys.end(), name) == lvl.keys.end()) {
         // A long key (the longest allowed one has 18 characters) is shortened as describe()
         // shortens values, with its length; the line and column say where it is.
-        const bool long_key = name.size() > 40;
-        const std::string shown = long_key ? name.substr(0, 37) + "..." : name;
+        const std::string shown = shortened(name);
+        const bool long_key = shown != name;
         reader_.fail(
             &key, child_path(shown),
             "unknown key '" + shown + "'" +
