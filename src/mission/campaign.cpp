@@ -146,10 +146,8 @@ struct Cancelled {};
 
 std::string blocked_text(const Piece& piece) {
   if (piece.blocked_by.empty()) return "no candidate";
-  std::string kinds;
-  for (const auto k : piece.blocked_by)
-    kinds += (kinds.empty() ? "" : ", ") + std::string(problems::to_string(k));
-  return (piece.start_violated ? "start state violates " : "not certified: ") + kinds;
+  return (piece.start_violated ? "start state violates " : "not certified: ") +
+         problems::to_string(piece.blocked_by);
 }
 
 std::string fallback_cause(const Piece& piece) {

@@ -69,13 +69,6 @@ std::vector<problems::ConstraintKind> start_kinds(const TrajectoryProblem& p) {
   return out;
 }
 
-/// "a, b, c" of the kinds' names.
-std::string kind_list(const std::vector<problems::ConstraintKind>& kinds) {
-  std::string s;
-  for (const auto k : kinds) s += (s.empty() ? "" : ", ") + std::string(problems::to_string(k));
-  return s;
-}
-
 /// Candidate ordering when nothing certifies: the one whose tightest check fails least.
 double badness(const Certificate& c) {
   const auto* t = c.tightest();
@@ -265,7 +258,7 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
   if (!out.start_violated && best) {
     out.blocked_by = failing_kinds(best->certificate);
     if (!out.blocked_by.empty())
-      out.message += "not certified: " + kind_list(out.blocked_by) + "; ";
+      out.message += "not certified: " + problems::to_string(out.blocked_by) + "; ";
   }
   if (previous) {
     Certificate cert = problems::certify(*previous, spec);
@@ -412,7 +405,7 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
     if (!problem->start_violations().empty()) {
       out.start_violated = true;
       out.blocked_by = start_kinds(*problem);
-      out.message = "start state violates " + kind_list(out.blocked_by) + "; ";
+      out.message = "start state violates " + problems::to_string(out.blocked_by) + "; ";
       break;  // no entry angle changes the start
     }
     const Eigen::VectorXd x0 = variant < 0    ? problem->decision_from(*warm_start)
@@ -493,7 +486,7 @@ PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
   } else {
     out.start_violated = true;
     out.blocked_by = start_kinds(problem);
-    out.message = "start state violates " + kind_list(out.blocked_by) + "; ";
+    out.message = "start state violates " + problems::to_string(out.blocked_by) + "; ";
   }
   impl_->fall_back(options_, spec.start, spec.tf, spec.target, spec.no_fly_radius, spec.limits,
                    spec.others, previous, cspec, "monitoring piece", best, out);

@@ -72,6 +72,12 @@ const char* to_string(ConstraintKind k) {
   return "unknown";
 }
 
+std::string to_string(const std::vector<ConstraintKind>& kinds) {
+  std::string s;
+  for (const auto k : kinds) s += (s.empty() ? "" : ", ") + std::string(to_string(k));
+  return s;
+}
+
 std::optional<std::string> FormulationOptions::validate() const {
   if (degree < 3 || degree > 40)
     return "FormulationOptions.degree = " + std::to_string(degree) + " must lie in [3, 40]";

@@ -135,6 +135,8 @@ enum class ConstraintKind {
 };
 inline constexpr int kConstraintKinds = 7;
 const char* to_string(ConstraintKind k);
+/// "speed_min, no_fly, …": the kinds' names, comma-separated, in order.
+std::string to_string(const std::vector<ConstraintKind>& kinds);
 
 /// A contiguous range of the constraint vector and what it stands for.
 struct ConstraintBlock {
