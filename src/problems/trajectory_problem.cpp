@@ -279,28 +279,34 @@ class ProblemBuilder {
     return false;
   }
 
+  /// The speed bounds on the squared-speed coefficients `s`: s − v_min²(1 + b) ≥ 0 and
+  /// v_max²(1 − b) − s ≥ 0, both scaled by 1/v_max² (b: the back-off).
+  Families speed_bounds(const QuadraticFamily& s) const {
+    const double vmin2 = limits_.speed_min * limits_.speed_min;
+    const double vmax2 = limits_.speed_max * limits_.speed_max;
+    const double b = opt_.backoff;
+    QuadraticFamily lo = s;
+    lo.add_constant(-vmin2 * (1.0 + b));
+    lo *= 1.0 / vmax2;
+    QuadraticFamily hi = s;
+    hi *= -1.0;
+    hi.add_constant(vmax2 * (1.0 - b));
+    hi *= 1.0 / vmax2;
+    return {{ConstraintKind::kSpeedMin, std::move(lo)}, {ConstraintKind::kSpeedMax, std::move(hi)}};
+  }
+
   /// Speed and turn-rate coefficients on each piece.
   void add_dynamics() {
-    const double vmin2 = limits_.speed_min * limits_.speed_min;
     const double vmax2 = limits_.speed_max * limits_.speed_max;
     const double wmax = limits_.turn_rate_max;
     const double b = opt_.backoff;
     auto build = [&](double a, double bnd) {
-      Families out;
       const AffinePolynomial x = p_.px_.restrict(a, bnd), y = p_.py_.restrict(a, bnd);
       const AffinePolynomial vx = x.derivative(), vy = y.derivative();
       const int m = vx.degree();
       const AffinePolynomial ax = vx.derivative().elevate_to(m), ay = vy.derivative().elevate_to(m);
       const QuadraticFamily s = QuadraticFamily::sum_of_products({{vx, vx}, {vy, vy}});
-      QuadraticFamily lo = s;
-      lo.add_constant(-vmin2 * (1.0 + b));
-      lo *= 1.0 / vmax2;
-      out.emplace_back(ConstraintKind::kSpeedMin, lo);
-      QuadraticFamily hi = s;
-      hi *= -1.0;
-      hi.add_constant(vmax2 * (1.0 - b));
-      hi *= 1.0 / vmax2;
-      out.emplace_back(ConstraintKind::kSpeedMax, hi);
+      Families out = speed_bounds(s);
       QuadraticFamily cr = QuadraticFamily::product(vx, ay);
       QuadraticFamily cr2 = QuadraticFamily::product(vy, ax);
       cr2 *= -1.0;
@@ -334,21 +340,9 @@ class ProblemBuilder {
     const AffinePolynomial vx = last(dx), vy = last(dy);
     const AffinePolynomial wx = vx + last(dx.derivative()) * h;
     const AffinePolynomial wy = vy + last(dy.derivative()) * h;
-    const double vmin2 = limits_.speed_min * limits_.speed_min;
-    const double vmax2 = limits_.speed_max * limits_.speed_max;
-    const double b = opt_.backoff;
     for (const QuadraticFamily& s : {QuadraticFamily::sum_of_products({{vx, wx}, {vy, wy}}),
-                                     QuadraticFamily::sum_of_products({{wx, wx}, {wy, wy}})}) {
-      QuadraticFamily lo = s;
-      lo.add_constant(-vmin2 * (1.0 + b));
-      lo *= 1.0 / vmax2;
-      add(ConstraintKind::kSpeedMin, lo);
-      QuadraticFamily hi = s;
-      hi *= -1.0;
-      hi.add_constant(vmax2 * (1.0 - b));
-      hi *= 1.0 / vmax2;
-      add(ConstraintKind::kSpeedMax, hi);
-    }
+                                     QuadraticFamily::sum_of_products({{wx, wx}, {wy, wy}})})
+      for (const auto& [kind, f] : speed_bounds(s)) add(kind, f);
   }
 
   /// ‖p − q‖² ≥ r² on the overlap of [t0, tf] with q's interval. Built when the problem is
