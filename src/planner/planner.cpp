@@ -129,7 +129,30 @@ struct Planner::Impl {
     Certificate certificate;
     double cost = 0.0;
     double entry_angle = 0.0;
+    /// The speed bound the end state leaves the next piece unable to keep
+    /// (problems::end_speed_violation), if any.
+    std::optional<problems::ConstraintKind> end_violation;
+
+    /// Certified and ending in a state the next piece can start from: what a plan may be.
+    bool acceptable() const { return certificate.holds && !end_violation; }
+    /// Rank when nothing is acceptable, best first: certified; the UAV's own limits kept and a
+    /// viable end; the limits kept; the rest.
+    int rank() const {
+      if (certificate.holds) return 0;
+      if (dynamics_hold(certificate)) return end_violation ? 2 : 1;
+      return 3;
+    }
+    /// Whether this is a better fallback than `o`: lower rank, then the least-bad certificate.
+    bool better_than(const Candidate& o) const {
+      if (rank() != o.rank()) return rank() < o.rank();
+      return badness(certificate) < badness(o.certificate);
+    }
   };
+
+  /// `c` replaces `best` when there is none or it is better.
+  static void consider(std::optional<Candidate>& best, Candidate c) {
+    if (!best || c.better_than(*best)) best = std::move(c);
+  }
 
   /// Solves one problem from x0 with the main back end, then (if that does not certify) the
   /// backup; certifies and records each. Returns the last candidate (certified or not).
@@ -137,7 +160,7 @@ struct Planner::Impl {
                 int attempt, bool fallback, double entry_angle, PlanResult& out) {
     Candidate c =
         run_with(*main, main_kind, problem, x0, cspec, attempt, fallback, entry_angle, out);
-    if (c.certificate.holds || !backup) return c;
+    if (c.acceptable() || !backup) return c;
     return run_with(*backup, backup_kind, problem, x0, cspec, attempt, fallback, entry_angle, out);
   }
 
@@ -165,6 +188,8 @@ struct Planner::Impl {
       // Every solver outcome is certified: a converged point may still violate the exact
       // constraints (tolerances), and an unconverged one may happen to satisfy them all.
       c.certificate = problems::certify(c.trajectory, cspec);
+      c.end_violation = problems::end_speed_violation(
+          problems::UavState::on(c.trajectory, c.trajectory.tf()), cspec.limits, end_horizon);
     } else {
       c.certificate.holds = false;
     }
@@ -189,6 +214,9 @@ struct Planner::Impl {
     c.certificate.holds = false;
     return c;
   }
+
+  /// FormulationOptions::end_speed_horizon of the planner's options, s.
+  double end_horizon = 0.0;
 
   /// inject_failure(): pending until the next plan starts, active during it.
   std::optional<solver::Status> pending_failure, active_failure;
@@ -215,6 +243,7 @@ Planner::Planner(PlannerOptions options)
     : options_(std::move(options)), impl_(std::make_unique<Impl>()) {
   // An unavailable back end is reported by validate() on every plan; build something anyway.
   impl_->main_kind = options_.backend;
+  impl_->end_horizon = options_.formulation.end_speed_horizon;
   impl_->main = make_solver(options_.backend, options_.solver);
   if (options_.backup_backend && *options_.backup_backend != options_.backend &&
       (*options_.backup_backend != Backend::kNloptSlsqp || solver::NloptSlsqp::available())) {
@@ -259,10 +288,15 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
     out.blocked_by = failing_kinds(best->certificate);
     if (!out.blocked_by.empty())
       out.message += "not certified: " + problems::to_string(out.blocked_by) + "; ";
+    if (best->certificate.holds && best->end_violation) {
+      out.blocked_by.push_back(*best->end_violation);
+      out.message += "end not viable: " + problems::to_string(out.blocked_by) + "; ";
+    }
   }
   if (previous) {
     Certificate cert = problems::certify(*previous, spec);
-    if (cert.holds) {
+    if (cert.holds && !problems::end_speed_violation(
+                          problems::UavState::on(*previous, previous->tf()), limits, end_horizon)) {
       out.status = PlanStatus::kFallbackPrevious;
       out.trajectory = *previous;
       out.certificate = std::move(cert);
@@ -309,7 +343,7 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
       const Eigen::VectorXd& x0 = g == 0 ? safe.initial_guess() : safe.alternative_guesses()[g - 1];
       Candidate c =
           run(safe, x0, safe_cspec, options.max_attempts + static_cast<int>(g), true, 0.0, out);
-      if (out.solves.back().certified) {
+      if (c.acceptable()) {
         out.status = PlanStatus::kFallbackSafe;
         out.trajectory = std::move(c.trajectory);
         out.certificate = std::move(c.certificate);
@@ -318,7 +352,7 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
             "no certified " + what + "; flying a certified safe piece (no hand-off, no camera)";
         return;
       }
-      if (!best || badness(c.certificate) < badness(best->certificate)) best = std::move(c);
+      consider(best, std::move(c));
     }
   }
   // Nothing certifies. What is flown must at least be flyable: within the UAV's own speed and
@@ -327,7 +361,7 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
   // without them, and the first that keeps the limits is flown instead.
   int attempt = options.max_attempts + static_cast<int>(safe.alternative_guesses().size()) + 1;
   for (const double factor : {0.5, 0.0}) {
-    if (best && dynamics_hold(best->certificate)) break;
+    if (best && best->rank() <= 1) break;
     problems::Limits reduced = limits;
     reduced.separation_min = factor * limits.separation_min;
     const MonitoringSpec relaxed_spec =
@@ -336,7 +370,7 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
     TrajectoryProblem fp = problems::make_monitoring_problem(relaxed_spec, options.formulation);
     if (!fp.start_violations().empty()) continue;
     Candidate c = run(fp, fp.initial_guess(), safe_cspec, attempt++, true, 0.0, out);
-    if (out.solves.back().certified) {  // the full clearances hold after all
+    if (c.acceptable()) {  // the full clearances hold after all
       out.status = PlanStatus::kFallbackSafe;
       out.trajectory = std::move(c.trajectory);
       out.certificate = std::move(c.certificate);
@@ -344,7 +378,7 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
       out.message += "no certified " + what + "; flying a certified safe piece";
       return;
     }
-    if (dynamics_hold(c.certificate)) best = std::move(c);
+    if (dynamics_hold(c.certificate)) consider(best, std::move(c));
   }
   out.status = PlanStatus::kNoSafePlan;
   if (relaxed) out.message += "the start state breaks a clearance; ";
@@ -352,7 +386,13 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
     out.trajectory = std::move(best->trajectory);
     out.certificate = std::move(best->certificate);
     out.entry_angle = best->entry_angle;
-    out.message += "nothing certified; least-bad candidate: " + out.certificate.failures();
+    if (out.certificate.holds)
+      out.message += "nothing certified ends viably; flying a certified candidate";
+    else
+      out.message += "nothing certified; least-bad candidate: " + out.certificate.failures();
+    if (best->end_violation)
+      out.message +=
+          "; its end will break " + std::string(problems::to_string(*best->end_violation));
   } else {
     out.message += "nothing certified";
   }
@@ -379,9 +419,6 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
       certificate_spec(spec.limits, spec.target, spec.no_fly_radius, std::nullopt, spec.others,
                        options_.certificate_tolerance);
   std::optional<Impl::Candidate> best;
-  auto consider = [&](Impl::Candidate c) {
-    if (!best || badness(c.certificate) < badness(best->certificate)) best = std::move(c);
-  };
   // Attempts: the requested entry angle α from the warm start (if any), the problem's start
   // guess and its alternative guesses (the same path, time-warped), then α + δ, α − δ, α + 2δ, …
   // from the start guess.
@@ -412,7 +449,7 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
                                : variant == 0 ? problem->initial_guess()
                                               : problem->alternative_guesses()[variant - 1];
     Impl::Candidate c = impl_->run(*problem, x0, cspec, attempt, false, alpha, out);
-    if (out.solves.back().certified) {
+    if (c.acceptable()) {
       out.status = PlanStatus::kSuccess;
       out.trajectory = std::move(c.trajectory);
       out.certificate = std::move(c.certificate);
@@ -423,7 +460,7 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
       out.wall_time = seconds_since(t_start);
       return out;
     }
-    consider(std::move(c));
+    Impl::consider(best, std::move(c));
   }
   impl_->fall_back(options_, spec.start, spec.tf, spec.target, spec.no_fly_radius, spec.limits,
                    spec.others, previous, cspec, "flight", best, out);
@@ -450,9 +487,6 @@ PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
       spec.keep_in_view ? std::optional<double>(spec.camera_half_angle) : std::nullopt, spec.others,
       options_.certificate_tolerance);
   std::optional<Impl::Candidate> best;
-  auto consider = [&](Impl::Candidate c) {
-    if (!best || badness(c.certificate) < badness(best->certificate)) best = std::move(c);
-  };
   TrajectoryProblem problem = problems::make_monitoring_problem(spec, options_.formulation);
   if (problem.start_violations().empty()) {
     // Attempts: the warm start (if any), the start guess, its alternatives (slower, faster),
@@ -473,7 +507,7 @@ PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
         x0 = problem.initial_guess();
       }
       Impl::Candidate c = impl_->run(problem, x0, cspec, attempt, false, 0.0, out);
-      if (out.solves.back().certified) {
+      if (c.acceptable()) {
         out.status = PlanStatus::kSuccess;
         out.trajectory = std::move(c.trajectory);
         out.certificate = std::move(c.certificate);
@@ -481,7 +515,7 @@ PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
         out.wall_time = seconds_since(t_start);
         return out;
       }
-      consider(std::move(c));
+      Impl::consider(best, std::move(c));
     }
   } else {
     out.start_violated = true;

@@ -635,6 +635,17 @@ TrajectoryProblem make_flight_problem(const FlightSpec& spec, const FormulationO
   return b.finish(Curve2d(h, spec.start.time, spec.tf).elevate_to(options.degree));
 }
 
+std::optional<ConstraintKind> end_speed_violation(const UavState& end, const Limits& limits,
+                                                  double horizon_s) {
+  const double v2 = end.velocity.squaredNorm();
+  const double ends[2] = {v2, v2 + horizon_s * end.velocity.dot(end.acceleration)};
+  for (const double s : ends) {  // linear in τ: its ends bound it
+    if (!(s >= limits.speed_min * limits.speed_min)) return ConstraintKind::kSpeedMin;
+    if (!(s <= limits.speed_max * limits.speed_max)) return ConstraintKind::kSpeedMax;
+  }
+  return std::nullopt;
+}
+
 TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
                                           const FormulationOptions& options) {
   if (auto why = spec.validate()) throw std::invalid_argument(*why);

@@ -267,3 +267,17 @@ TEST(CampaignRegressions, FastTurningTargetPredictionStaysWithinItsCircle) {
     EXPECT_LE((pred.curve(t) - truth).norm(), pred.error_bound) << t;
   }
 }
+
+// Found by the 10 000-mission campaign: four missions stopped with "start state violates
+// speed_min / speed_max". Three followed a certified but unconverged monitoring piece that ended
+// braking or speeding up hard near a speed bound (the end-speed horizon is a constraint of the
+// formulation, not of the certificate), one a least-bad fallback that did the same. The planner
+// now accepts only pieces whose end the next piece can start from.
+TEST(CampaignRegressions, NoMissionStopsAfterAPieceThatEndsTowardsASpeedBound) {
+  const vm::Scenario base = io::load_scenario(kCampaign);
+  for (std::uint64_t seed : {4596u, 4939u, 7035u, 8484u}) {
+    const vm::CampaignRecord r = *vm::run_campaign_mission(base, seed);
+    EXPECT_EQ(r.outcome, "flown") << seed << ": " << r.message;
+    EXPECT_EQ(r.dense.violations, 0) << seed;
+  }
+}

@@ -109,6 +109,7 @@ TEST(PlannerRandom, SuccessesAreSafeAndEverythingElseFallsBackSafely) {
       EXPECT_LT(std::abs(v.dot(r.trajectory.derivative_at(f.tf, 2))), 1e-7 * v.squaredNorm())
           << what;
     }
+    if (r.flyable()) expect_viable_end(r.trajectory, f.limits, what);
   }
   for (int i = 0; i < kMonitoring; ++i) {
     const vp::MonitoringSpec m = vt::random_monitoring(rng);

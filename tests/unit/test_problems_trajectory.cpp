@@ -261,6 +261,58 @@ TEST(ProblemsTrajectory, HullConservatismAtTheStartIsRefinedAway) {
   EXPECT_TRUE(no_fly);
 }
 
+TEST(ProblemsTrajectory, EndSpeedViolationIsTheExtrapolatedSpeedLeavingItsBounds) {
+  // end_speed_violation against a dense sampling of ‖v‖² + τ v·a over [0, H], and a viable end
+  // is a start from which a long next piece has no fixed speed coefficient out of bounds.
+  std::mt19937_64 rng(0x5eed0e5d);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  vp::Limits limits;  // 1 to 10 m/s
+  const double h = 0.5;
+  int viable = 0, slow = 0, fast = 0;
+  for (int i = 0; i < 3000; ++i) {
+    vp::UavState s;
+    s.time = 10.0;
+    s.position = {50.0 * u(rng), 50.0 * u(rng)};
+    const double speed = 5.5 + 5.0 * u(rng), heading = 3.2 * u(rng);
+    s.velocity = speed * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    s.acceleration = {8.0 * u(rng), 8.0 * u(rng)};
+    bool below = false, above = false;
+    for (int k = 0; k <= 1000; ++k) {
+      const double v2 = s.velocity.squaredNorm() + h * k / 1000.0 * s.velocity.dot(s.acceleration);
+      below = below || v2 < limits.speed_min * limits.speed_min;
+      above = above || v2 > limits.speed_max * limits.speed_max;
+    }
+    const auto got = vp::end_speed_violation(s, limits, h);
+    if (below) {
+      EXPECT_EQ(got, vp::ConstraintKind::kSpeedMin) << i;
+      ++slow;
+    } else if (above) {
+      EXPECT_EQ(got, vp::ConstraintKind::kSpeedMax) << i;
+      ++fast;
+    } else {
+      EXPECT_EQ(got, std::nullopt) << i;
+      ++viable;
+      // Keep clear of the bounds by more than the back-off, which the next piece's start adds.
+      const double v2 = s.velocity.squaredNorm(), w2 = v2 + h * s.velocity.dot(s.acceleration);
+      if (std::min(v2, w2) < 1.001 || std::max(v2, w2) > 99.9) continue;
+      vp::MonitoringSpec next;
+      next.start = s;
+      next.tf = s.time + 20.0;
+      next.target = moving_target(0.0, 100.0, {1e4, 1e4}, {0.0, 0.0});
+      next.keep_in_view = false;
+      next.limits = limits;
+      const vp::TrajectoryProblem p = vp::make_monitoring_problem(next);
+      for (const auto& sv : p.start_violations())
+        EXPECT_NE(sv.kind, vp::ConstraintKind::kSpeedMin) << i;
+      for (const auto& sv : p.start_violations())
+        EXPECT_NE(sv.kind, vp::ConstraintKind::kSpeedMax) << i;
+    }
+  }
+  EXPECT_GT(viable, 100);
+  EXPECT_GT(slow, 100);
+  EXPECT_GT(fast, 100);
+}
+
 TEST(ProblemsTrajectory, ScreenedGroupsAreEnabledWhenTheSolutionNeedsThem) {
   // Another UAV 200 m away at the start guess: screened out. A decision vector whose path runs
   // through it violates the group, and enable_violated() brings it back.

@@ -138,6 +138,17 @@ const char* to_string(ConstraintKind k);
 /// "speed_min, no_fly, …": the kinds' names, comma-separated, in order.
 std::string to_string(const std::vector<ConstraintKind>& kinds);
 
+/// Whether a piece that ends in `end` leaves the next piece a start it can fly from (C²): the
+/// end speed and its first-order extrapolation ‖v‖² + τ v·a, τ ∈ [0, horizon], within
+/// [v_min², v_max²]. A piece ending at a bound while still moving towards it, or braking or
+/// speeding up hard near one, fails it: the next piece's first speed coefficients are fixed by the
+/// start state and would break the bound. Monitoring pieces are held to it in the formulation
+/// (FormulationOptions::end_speed_horizon), flights by ending without tangential acceleration;
+/// the planner checks it on what it accepts, since an unconverged point can certify without it.
+/// Returns the bound that fails (kSpeedMin or kSpeedMax), or nothing when the end is viable.
+std::optional<ConstraintKind> end_speed_violation(const UavState& end, const Limits& limits,
+                                                  double horizon_s);
+
 /// A contiguous range of the constraint vector and what it stands for.
 struct ConstraintBlock {
   ConstraintKind kind;
