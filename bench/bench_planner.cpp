@@ -145,10 +145,12 @@ int main(int argc, char** argv) {
       formulation.pieces = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--degree") && i + 1 < argc)
       formulation.degree = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--end-grading") && i + 1 < argc)
+      formulation.end_grading = std::atoi(argv[++i]);
     else {
       std::fprintf(stderr,
                    "usage: %s [--cases N] [--seed S] [--backend ipm|slsqp|all] [--pieces K] "
-                   "[--degree N] [--worst K] [--planner-iterations N]\n",
+                   "[--degree N] [--end-grading G] [--worst K] [--planner-iterations N]\n",
                    argv[0]);
       return 2;
     }

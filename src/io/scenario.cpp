@@ -54,8 +54,8 @@ const std::vector<Level>& levels() {
       {"target.prediction.speed", {"kind", "width"}},
       {"target.prediction.heading", {"kind", "width"}},
       {"planner",
-       {"degree", "pieces", "clearance_pieces", "backend", "backup_backend", "max_attempts",
-        "screening_margin"}},
+       {"degree", "pieces", "end_grading", "clearance_pieces", "backend", "backup_backend",
+        "max_attempts", "screening_margin"}},
       {"metrics", {"sample_period"}},
       {"faults[]", {"kind", "from", "to", "uav", "sender", "delay"}},
       {"variations",
@@ -634,6 +634,7 @@ mission::Scenario read_scenario(Reader& r, const YAML::Node& root) {
     auto& o = s.planner;
     m.read("degree", o.formulation.degree);
     m.read("pieces", o.formulation.pieces);
+    m.read("end_grading", o.formulation.end_grading);
     m.read("clearance_pieces", o.formulation.clearance_pieces);
     m.read_unbounded("screening_margin", o.formulation.screening_margin);
     m.read("max_attempts", o.max_attempts);
@@ -868,6 +869,7 @@ Json scenario_to_json(const mission::Scenario& s) {
   Json planner = Json::object();
   planner["degree"] = pl.formulation.degree;
   planner["pieces"] = pl.formulation.pieces;
+  planner["end_grading"] = pl.formulation.end_grading;
   planner["clearance_pieces"] = pl.formulation.clearance_pieces;
   planner["backend"] = backend_name(pl.backend);
   planner["backup_backend"] = pl.backup_backend ? backend_name(*pl.backup_backend) : "none";

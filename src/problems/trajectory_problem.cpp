@@ -83,6 +83,9 @@ std::optional<std::string> FormulationOptions::validate() const {
     return "FormulationOptions.degree = " + std::to_string(degree) + " must lie in [3, 40]";
   if (pieces < 1 || pieces > 64)
     return "FormulationOptions.pieces = " + std::to_string(pieces) + " must lie in [1, 64]";
+  if (end_grading < 0 || end_grading > 8)
+    return "FormulationOptions.end_grading = " + std::to_string(end_grading) +
+           " must lie in [0, 8]";
   if (clearance_pieces < 1 || clearance_pieces > 64)
     return "FormulationOptions.clearance_pieces = " + std::to_string(clearance_pieces) +
            " must lie in [1, 64]";
@@ -135,6 +138,35 @@ std::vector<std::pair<double, double>> equal_pieces(double a, double b, int coun
   std::vector<std::pair<double, double>> out;
   for (int i = 0; i < count; ++i)
     out.emplace_back(a + (b - a) * i / count, i + 1 == count ? b : a + (b - a) * (i + 1) / count);
+  return out;
+}
+
+/// `equal_pieces`, with the first and the last split `grading` times towards their outer ends.
+std::vector<std::pair<double, double>> graded_pieces(double a, double b, int count, int grading) {
+  const std::vector<std::pair<double, double>> equal = equal_pieces(a, b, count);
+  if (grading <= 0) return equal;
+  std::vector<std::pair<double, double>> out;
+  auto split_left = [&](double lo, double hi) {  // [lo, hi] graded towards lo
+    std::vector<double> cuts{lo};
+    for (int k = grading; k >= 1; --k) cuts.push_back(lo + (hi - lo) / std::ldexp(1.0, k));
+    cuts.push_back(hi);
+    for (size_t k = 0; k + 1 < cuts.size(); ++k) out.emplace_back(cuts[k], cuts[k + 1]);
+  };
+  auto split_right = [&](double lo, double hi) {  // [lo, hi] graded towards hi
+    std::vector<double> cuts{lo};
+    for (int k = 1; k <= grading; ++k) cuts.push_back(hi - (hi - lo) / std::ldexp(1.0, k));
+    cuts.push_back(hi);
+    for (size_t k = 0; k + 1 < cuts.size(); ++k) out.emplace_back(cuts[k], cuts[k + 1]);
+  };
+  if (equal.size() == 1) {  // one piece: graded at both ends, meeting in the middle
+    const double mid = 0.5 * (a + b);
+    split_left(a, mid);
+    split_right(mid, b);
+    return out;
+  }
+  split_left(equal.front().first, equal.front().second);
+  for (size_t i = 1; i + 1 < equal.size(); ++i) out.push_back(equal[i]);
+  split_right(equal.back().first, equal.back().second);
   return out;
 }
 
@@ -323,7 +355,8 @@ class ProblemBuilder {
       }
       return out;
     };
-    for (const auto& [a, bnd] : pieces(p_.t0_, p_.tf_)) add_refined(build, a, bnd, -1, 0.0);
+    for (const auto& [a, bnd] : graded_pieces(p_.t0_, p_.tf_, opt_.pieces, opt_.end_grading))
+      add_refined(build, a, bnd, -1, 0.0);
   }
 
   /// End viability (FormulationOptions::end_speed_horizon): with v = ṗ(tf), a = p̈(tf) (the last

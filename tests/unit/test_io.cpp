@@ -90,6 +90,7 @@ void expect_same(const vm::Scenario& a, const vm::Scenario& b) {
   const auto &pa = a.planner, &pb = b.planner;
   EXPECT_EQ(pa.formulation.degree, pb.formulation.degree);
   EXPECT_EQ(pa.formulation.pieces, pb.formulation.pieces);
+  EXPECT_EQ(pa.formulation.end_grading, pb.formulation.end_grading);
   EXPECT_EQ(pa.formulation.clearance_pieces, pb.formulation.clearance_pieces);
   EXPECT_EQ(pa.formulation.screening_margin, pb.formulation.screening_margin);
   EXPECT_EQ(pa.backend, pb.backend);
@@ -281,6 +282,7 @@ TEST(IoScenario, JsonRoundTripIsExact) {
   s.prediction.quadrature_nodes = 24;
   s.planner.formulation.degree = 9;
   s.planner.formulation.clearance_pieces = 8;
+  s.planner.formulation.end_grading = 2;
   s.planner.formulation.screening_margin = std::numeric_limits<double>::infinity();
   s.planner.backup_backend = std::nullopt;
   s.planner.max_attempts = 5;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "vigil/bernstein/curve.hpp"
@@ -311,6 +312,56 @@ TEST(ProblemsTrajectory, EndSpeedViolationIsTheExtrapolatedSpeedLeavingItsBounds
   EXPECT_GT(viable, 100);
   EXPECT_GT(slow, 100);
   EXPECT_GT(fast, 100);
+}
+
+TEST(ProblemsTrajectory, GradedEndsAddSubIntervalsWhoseCoefficientsStillBoundTheTurnRate) {
+  // FormulationOptions::end_grading splits the first and last sub-intervals: more turn-rate
+  // rows, each still a lower bound of the scaled ω_max‖ṗ‖² ∓ ṗ × p̈ on its sub-interval, so the
+  // smallest one never exceeds the curve's true minimum (dense sampling).
+  vp::FormulationOptions graded;
+  graded.end_grading = 2;
+  EXPECT_FALSE(graded.validate());
+  vp::FormulationOptions bad;
+  bad.end_grading = 9;
+  ASSERT_TRUE(bad.validate());
+  EXPECT_NE(bad.validate()->find("end_grading = 9 must lie in [0, 8]"), std::string::npos);
+  const vp::FlightSpec f = paper_flight(1, 0.3);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n(0.0, 2.0);
+  int rows[2] = {0, 0};
+  for (int g = 0; g < 2; ++g) {
+    vp::TrajectoryProblem p =
+        vp::make_flight_problem(f, g == 0 ? vp::FormulationOptions{} : graded);
+    p.enable_all();
+    for (int trial = 0; trial < 20; ++trial) {
+      vp::Vector x = p.initial_guess();
+      for (int k = 0; k < x.size(); ++k) x[k] += n(rng);
+      vp::Vector c(p.num_constraints());
+      p.constraints(x, c);
+      double row_min = std::numeric_limits<double>::infinity();
+      int count = 0;
+      for (const auto& b : p.blocks())
+        if (b.kind == vp::ConstraintKind::kTurnRate) {
+          row_min = std::min(row_min, c.segment(b.first, b.count).minCoeff());
+          count += b.count;
+        }
+      rows[g] = count;
+      const vb::Curve2d curve = p.trajectory(x);
+      const double w = f.limits.turn_rate_max, v2max = f.limits.speed_max * f.limits.speed_max;
+      const double b = vp::FormulationOptions{}.backoff;
+      double true_min = std::numeric_limits<double>::infinity();
+      for (int k = 0; k <= 4000; ++k) {
+        const double t = curve.t0() + (curve.tf() - curve.t0()) * k / 4000.0;
+        const Eigen::Vector2d v = curve.derivative_at(t, 1), a = curve.derivative_at(t, 2);
+        const double cross = v.x() * a.y() - v.y() * a.x();
+        for (double sign : {1.0, -1.0})
+          true_min =
+              std::min(true_min, (w * (1 - b) * v.squaredNorm() - sign * cross) / (w * v2max));
+      }
+      EXPECT_LE(row_min, true_min + 1e-12) << "grading " << (g == 0 ? 0 : 2) << " trial " << trial;
+    }
+  }
+  EXPECT_GT(rows[1], rows[0]);
 }
 
 TEST(ProblemsTrajectory, ScreenedGroupsAreEnabledWhenTheSolutionNeedsThem) {

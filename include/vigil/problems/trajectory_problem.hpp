@@ -51,6 +51,12 @@ struct FormulationOptions {
   /// Equal sub-intervals on which each constraint's coefficients are imposed (≥ 1). More pieces:
   /// less conservatism, more constraints. Default 4.
   int pieces = 4;
+  /// Graded ends of the speed, turn-rate and camera constraints (0 to 8): the first and the last
+  /// of the `pieces` sub-intervals are each split this many times towards the end they touch
+  /// (lengths L/2^g, L/2^g, L/2^(g−1), …, L/2). Next to a fixed end the hull is conservative
+  /// where the free control points can do least; shorter sub-intervals there bring the imposed
+  /// coefficients closer to the curve. Default 0.
+  int end_grading = 0;
   /// Sub-intervals of the clearance constraints (no-fly zone, separation), ≥ 1. Distances to
   /// fast-moving curves are where the hull is most conservative: with 8 instead of 4 the median
   /// certified separation of a tight constraint fell from 2.8 to 1.6 m (D_s = 1 m), at 25 % more
