@@ -51,7 +51,7 @@ struct FormulationOptions {
   /// Equal sub-intervals on which each constraint's coefficients are imposed (≥ 1). More pieces:
   /// less conservatism, more constraints. Default 4.
   int pieces = 4;
-  /// Graded ends of the speed, turn-rate and camera constraints (0 to 8): the first and the last
+  /// Graded ends of the speed and turn-rate constraints (0 to 8): the first and the last
   /// of the `pieces` sub-intervals are each split this many times towards the end they touch
   /// (lengths L/2^g, L/2^g, L/2^(g−1), …, L/2). Next to a fixed end the hull is conservative
   /// where the free control points can do least; shorter sub-intervals there bring the imposed
