@@ -1,6 +1,8 @@
 #include "vigil/problems/quadratic.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <deque>
 #include <stdexcept>
 #include <string>
@@ -111,6 +113,23 @@ const Eigen::MatrixXd& product_weights(int m, int n) {
   return cache.back().w;
 }
 
+/// A cheap fingerprint of a factor's alpha matrix (its shape and its last row, the constant
+/// parts, which tell most factors apart): equal matrices have equal fingerprints.
+std::size_t content_hash(const Matrix& a) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull;
+  auto mix = [&h](std::uint64_t v) { h = (h ^ v) * 0xff51afd7ed558ccdull; };
+  mix(static_cast<std::uint64_t>(a.rows()));
+  mix(static_cast<std::uint64_t>(a.cols()));
+  if (a.rows() > 0)
+    for (Eigen::Index k = 0; k < a.cols(); ++k) {
+      const double v = a(a.rows() - 1, k) == 0.0 ? 0.0 : a(a.rows() - 1, k);  // −0 == +0
+      std::uint64_t bits;
+      std::memcpy(&bits, &v, sizeof bits);
+      mix(bits);
+    }
+  return static_cast<std::size_t>(h ^ (h >> 32));
+}
+
 }  // namespace
 
 QuadraticFamily QuadraticFamily::product(const AffinePolynomial& f, const AffinePolynomial& g) {
@@ -138,6 +157,8 @@ QuadraticFamily QuadraticFamily::product(const AffinePolynomial& f, const Affine
   p.g0 = p.g.row(g.nx()).transpose();
   range(p.f, p.f_lo, p.f_hi);
   range(p.g, p.g_lo, p.g_hi);
+  p.f_hash = content_hash(p.f);
+  p.g_hash = content_hash(p.g);
   p.w = product_weights(m, n);
   QuadraticFamily out(f.nx());
   Product prod;
@@ -170,8 +191,10 @@ int QuadraticFamily::find_product(const Product& p) const {
              std::equal(a.data(), a.data() + a.size(), b.data());
     };
     if (q.d == p.d) return static_cast<int>(i);  // shared factors: the same product
-    if ((same(q.d->f, p.d->f) && same(q.d->g, p.d->g)) ||
-        (same(q.d->f, p.d->g) && same(q.d->g, p.d->f)))
+    const Factors &a = *q.d, &b = *p.d;
+    if (a.f_hash == b.f_hash && a.g_hash == b.g_hash && same(a.f, b.f) && same(a.g, b.g))
+      return static_cast<int>(i);
+    if (a.f_hash == b.g_hash && a.g_hash == b.f_hash && same(a.f, b.g) && same(a.g, b.f))
       return static_cast<int>(i);
   }
   return -1;

@@ -143,6 +143,8 @@ class QuadraticFamily {
     // constant factor). Trajectory factors built from one coordinate depend on about half of x,
     // so the loops run over these ranges only.
     int f_lo = 0, f_hi = 0, g_lo = 0, g_hi = 0;
+    // Content hashes of f and g: find_product compares these before the matrices.
+    std::size_t f_hash = 0, g_hash = 0;
   };
   struct Product {
     std::shared_ptr<const Factors> d;
