@@ -225,9 +225,21 @@ int main(int argc, char** argv) {
       row.converged += r.flyable();
       unsafe += !r.flyable();
     };
+    // How the flight successes were reached: the first solve, a later start at the requested
+    // entry angle (a feasible problem the first solve missed), or a rotated entry angle.
+    int first_solve = 0, same_angle = 0, rotated = 0;
     for (int i = 0; i < cases; ++i) {
       const vp::FlightSpec f = vigil::testing::random_flight(rng);
-      record(planner.plan_flight(f), flight, unsafe_f);
+      const vigil::planner::PlanResult r = planner.plan_flight(f);
+      if (r.status == vigil::planner::PlanStatus::kSuccess) {
+        if (r.solves.size() == 1)
+          ++first_solve;
+        else if (r.entry_angle == f.entry_angle)
+          ++same_angle;
+        else
+          ++rotated;
+      }
+      record(r, flight, unsafe_f);
       const vp::MonitoringSpec m = vigil::testing::random_monitoring(rng);
       record(planner.plan_monitoring(m), monitoring, unsafe_m);
     }
@@ -238,6 +250,10 @@ int main(int argc, char** argv) {
         "certificates; \"converged\" = flyable (success or certified fallback); no safe plan: "
         "%d flights, %d monitoring pieces\n",
         unsafe_f, unsafe_m);
+    std::printf(
+        "flight successes: %d at the first solve, %d at a later start with the requested entry "
+        "angle, %d at a rotated entry angle\n",
+        first_solve, same_angle, rotated);
   }
   return 0;
 }
