@@ -711,6 +711,13 @@ TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
   Eigen::Matrix2Xd points(2, samples);
   // Per-step factors of the turn-rate decay and the speed relaxation (time constants 1 s, 2 s).
   const double omega_decay = std::exp(-dt), speed_gain = 1.0 - std::exp(-dt / 2.0);
+  // The predicted target at every step, shared by the three simulations below.
+  Eigen::Matrix2Xd aim;
+  if (spec.keep_in_view) {
+    aim.resize(2, steps + 1);
+    for (int k = 0; k <= steps; ++k)
+      aim.col(k) = spec.target(std::min(spec.start.time + k * dt, spec.tf));
+  }
   auto simulate = [&](double speed_goal) {
     Eigen::Vector2d pos = spec.start.position;
     double psi = spec.start.heading(), speed = spec.start.speed(), omega = spec.start.turn_rate();
@@ -724,7 +731,7 @@ TrajectoryProblem make_monitoring_problem(const MonitoringSpec& spec,
         ++next;
       }
       if (spec.keep_in_view) {
-        const Eigen::Vector2d d = spec.target(std::min(t, spec.tf)) - pos;
+        const Eigen::Vector2d d = aim.col(k) - pos;
         omega = std::clamp(
             2.0 * std::remainder(std::atan2(d.y(), d.x()) - psi, 2.0 * 3.141592653589793),
             -omega_cap, omega_cap);
