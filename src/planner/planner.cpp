@@ -69,6 +69,13 @@ std::vector<problems::ConstraintKind> start_kinds(const TrajectoryProblem& p) {
   return out;
 }
 
+/// Records a problem's start violations in `out` (start_violated, blocked_by, the message).
+void report_start_violations(const TrajectoryProblem& p, PlanResult& out) {
+  out.start_violated = true;
+  out.blocked_by = start_kinds(p);
+  out.message = "start state violates " + problems::to_string(out.blocked_by) + "; ";
+}
+
 /// Candidate ordering when nothing certifies: the one whose tightest check fails least.
 double badness(const Certificate& c) {
   const auto* t = c.tightest();
@@ -188,8 +195,7 @@ struct Planner::Impl {
       // Every solver outcome is certified: a converged point may still violate the exact
       // constraints (tolerances), and an unconverged one may happen to satisfy them all.
       c.certificate = problems::certify(c.trajectory, cspec);
-      c.end_violation = problems::end_speed_violation(
-          problems::UavState::on(c.trajectory, c.trajectory.tf()), cspec.limits, end_horizon);
+      c.end_violation = end_violation_of(c.trajectory, cspec.limits);
     } else {
       c.certificate.holds = false;
     }
@@ -217,6 +223,12 @@ struct Planner::Impl {
 
   /// FormulationOptions::end_speed_horizon of the planner's options, s.
   double end_horizon = 0.0;
+
+  /// The speed bound that the end of `p` leaves the next piece unable to keep, if any.
+  std::optional<problems::ConstraintKind> end_violation_of(const Curve2d& p,
+                                                           const problems::Limits& limits) const {
+    return problems::end_speed_violation(problems::UavState::on(p, p.tf()), limits, end_horizon);
+  }
 
   /// inject_failure(): pending until the next plan starts, active during it.
   std::optional<solver::Status> pending_failure, active_failure;
@@ -290,13 +302,13 @@ void Planner::Impl::fall_back(const PlannerOptions& options, const problems::Uav
       out.message += "not certified: " + problems::to_string(out.blocked_by) + "; ";
     if (best->certificate.holds && best->end_violation) {
       out.blocked_by.push_back(*best->end_violation);
-      out.message += "end not viable: " + problems::to_string(out.blocked_by) + "; ";
+      out.message +=
+          "end not viable: " + std::string(problems::to_string(*best->end_violation)) + "; ";
     }
   }
   if (previous) {
     Certificate cert = problems::certify(*previous, spec);
-    if (cert.holds && !problems::end_speed_violation(
-                          problems::UavState::on(*previous, previous->tf()), limits, end_horizon)) {
+    if (cert.holds && !end_violation_of(*previous, limits)) {
       out.status = PlanStatus::kFallbackPrevious;
       out.trajectory = *previous;
       out.certificate = std::move(cert);
@@ -440,9 +452,7 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
       angle_index = want_angle;
     }
     if (!problem->start_violations().empty()) {
-      out.start_violated = true;
-      out.blocked_by = start_kinds(*problem);
-      out.message = "start state violates " + problems::to_string(out.blocked_by) + "; ";
+      report_start_violations(*problem, out);
       break;  // no entry angle changes the start
     }
     const Eigen::VectorXd x0 = variant < 0    ? problem->decision_from(*warm_start)
@@ -518,9 +528,7 @@ PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
       Impl::consider(best, std::move(c));
     }
   } else {
-    out.start_violated = true;
-    out.blocked_by = start_kinds(problem);
-    out.message = "start state violates " + problems::to_string(out.blocked_by) + "; ";
+    report_start_violations(problem, out);
   }
   impl_->fall_back(options_, spec.start, spec.tf, spec.target, spec.no_fly_radius, spec.limits,
                    spec.others, previous, cspec, "monitoring piece", best, out);
