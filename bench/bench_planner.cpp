@@ -4,9 +4,14 @@
 // the back ends, not the fallback chain.
 //
 //   vigil_bench_planner [--cases N] [--seed S] [--backend ipm|slsqp|all] [--pieces K]
-//                       [--degree N] [--worst K] [--planner-iterations N]
-// --worst: list the K slowest single solves; --planner-iterations: the planner rows' iteration
-// limit per solver run.
+//                       [--degree N] [--end-grading G] [--worst K] [--planner-iterations N]
+//                       [--trace K] [--tolerance T] [--reference-tolerance T]
+// --worst: list the K slowest single solves; --trace: print the interior-point iterations of
+// flight case K and the constraint blocks of monitoring case K (to stderr); --tolerance: the
+// back ends' scaled KKT tolerance (default the planner's, planner::kPlannerSolverTolerance), for
+// the single-solve and the planner rows; --reference-tolerance: one more interior-point row at
+// this tolerance, and the cost difference between the two; --planner-iterations: the planner rows'
+// iteration limit per solver run.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -31,6 +36,8 @@ struct Row {
   std::vector<int> iterations;
   int certified = 0;
   int converged = 0;
+  std::vector<double> cost;  ///< objective of each case
+  std::vector<bool> holds;   ///< its certificate held
   /// Per case (single-solve rows): solver status, whether the certificate held, others.
   std::vector<std::string> detail;
 };
@@ -49,7 +56,8 @@ void print_worst(const char* kind, const char* backend, const Row& r, int count)
 }
 
 /// Conservatism of the coefficient constraints: for every constraint block with a tight
-/// coefficient at the solution (scaled value ≤ 1e-6: the solver pressed it against its bound),
+/// coefficient at the solution (scaled value ≤ 100 × the solver's KKT tolerance: the solver
+/// pressed it against its bound; an interior-point solution stays ≈ μ inside),
 /// the certified margin of the exact quantity relative to its bound, e.g. 0.02 = the certified
 /// max |ω| is 2 % below ω_max. 0 would mean no conservatism at all.
 struct Conservatism {
@@ -61,16 +69,22 @@ const char* kind_name(int k) {
 }
 
 void record_conservatism(vp::TrajectoryProblem& problem, const vs::Result& r,
-                         const vp::Certificate& cert, Conservatism& out) {
+                         const vp::Certificate& cert, double active_below, Conservatism& out) {
   if (!cert.holds || problem.num_constraints() == 0) return;
   vs::Vector c(problem.num_constraints());
   problem.constraints(r.x, c);
   for (const auto& b : problem.blocks()) {
-    if (c.segment(b.first, b.count).minCoeff() > 1e-6) continue;
+    if (c.segment(b.first, b.count).minCoeff() > active_below) continue;
     for (const auto& k : cert.checks)
       if (k.kind == b.kind && k.other == b.other && k.limit != 0.0)
         out.relative_margin[static_cast<int>(b.kind)].push_back(k.margin / std::abs(k.limit));
   }
+}
+
+std::string fmt_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -107,6 +121,8 @@ void run_one(vs::Solver& solver, vp::TrajectoryProblem& problem, const Spec& spe
   row.ms.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() *
                    1e3);
   row.iterations.push_back(r.iterations);
+  row.cost.push_back(r.objective);
+  row.holds.push_back(cert.holds);
   row.certified += cert.holds;
   row.converged += r.converged();
   std::string detail = std::string(vs::to_string(r.status)) +
@@ -118,7 +134,7 @@ void run_one(vs::Solver& solver, vp::TrajectoryProblem& problem, const Spec& spe
         detail += std::string(", fails ") + vp::to_string(k.kind);
   }
   row.detail.push_back(std::move(detail));
-  record_conservatism(problem, r, cert, conservatism);
+  record_conservatism(problem, r, cert, 100.0 * solver.options().tolerance, conservatism);
 }
 
 }  // namespace
@@ -129,6 +145,11 @@ int main(int argc, char** argv) {
   std::string which = "all";
   int worst = 0;
   int planner_iterations = 0;  // 0: the solver's default
+  int trace = -1;              // case whose interior-point flight solve prints its iterations
+  // The back ends run with the planner's solver options (its KKT tolerance, not the solver's
+  // general-purpose default), so that these rows measure what a mission solves.
+  vs::Options options = vigil::planner::planner_solver_options();
+  double reference_tolerance = 0.0;  // > 0: also an interior-point row at this KKT tolerance
   vp::FormulationOptions formulation;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--cases") && i + 1 < argc)
@@ -145,13 +166,29 @@ int main(int argc, char** argv) {
       formulation.pieces = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--degree") && i + 1 < argc)
       formulation.degree = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--tolerance") && i + 1 < argc)
+      options.tolerance = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--reference-tolerance") && i + 1 < argc)
+      reference_tolerance = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--trace") && i + 1 < argc)
+      trace = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--end-grading") && i + 1 < argc)
       formulation.end_grading = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr,
-                   "usage: %s [--cases N] [--seed S] [--backend ipm|slsqp|all] [--pieces K] "
-                   "[--degree N] [--end-grading G] [--worst K] [--planner-iterations N]\n",
-                   argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--cases N] [--seed S] [--backend ipm|slsqp|all] [--pieces K] "
+          "[--degree N] [--end-grading G] [--worst K] [--planner-iterations N] [--trace K] "
+          "[--tolerance T] [--reference-tolerance T]\n",
+          argv[0]);
+      return 2;
+    }
+  }
+  vs::Options reference = options;
+  if (reference_tolerance != 0.0) reference.tolerance = reference_tolerance;
+  for (const vs::Options* o : {&options, &reference}) {
+    if (auto why = o->validate()) {
+      std::fprintf(stderr, "%s\n", why->c_str());
       return 2;
     }
   }
@@ -161,9 +198,14 @@ int main(int argc, char** argv) {
   }
   std::vector<std::pair<std::string, std::unique_ptr<vs::Solver>>> backends;
   if (which == "all" || which == "ipm")
-    backends.emplace_back("dense-interior-point", std::make_unique<vs::DenseInteriorPoint>());
+    backends.emplace_back("dense-interior-point",
+                          std::make_unique<vs::DenseInteriorPoint>(options));
+  const bool with_reference = reference_tolerance != 0.0 && !backends.empty();
+  if (with_reference)
+    backends.emplace_back("ipm, tol " + fmt_g(reference_tolerance),
+                          std::make_unique<vs::DenseInteriorPoint>(reference));
   if ((which == "all" || which == "slsqp") && vs::NloptSlsqp::available())
-    backends.emplace_back("nlopt-slsqp", std::make_unique<vs::NloptSlsqp>());
+    backends.emplace_back("nlopt-slsqp", std::make_unique<vs::NloptSlsqp>(options));
 
   std::printf(
       "%d random problems of each kind, seed %llu; wall time per solve incl. certificate, ms\n\n",
@@ -172,7 +214,8 @@ int main(int argc, char** argv) {
       "| kind       | back end             | cases |   median |      p90 |      p99 |      max |  "
       "iters | certified | converged |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  Conservatism conservatism;  // of the first back end's results
+  Conservatism conservatism;              // of the first back end's results
+  std::vector<std::pair<Row, Row>> rows;  // (flight, monitoring) of each back end
   for (size_t b = 0; b < backends.size(); ++b) {
     auto& [name, solver] = backends[b];
     Row flight, monitoring;
@@ -182,9 +225,25 @@ int main(int argc, char** argv) {
     for (int i = 0; i < cases; ++i) {
       const vp::FlightSpec f = vigil::testing::random_flight(rng);
       vp::TrajectoryProblem p = vp::make_flight_problem(f, formulation);
+      if (i == trace && b == 0) {
+        vs::Options traced = solver->options();
+        traced.verbosity = 1;
+        vs::DenseInteriorPoint verbose(traced);
+        std::fprintf(stderr, "case %d: %d variables, %d constraints, %zu others\n", i,
+                     p.num_variables(), p.num_constraints(), f.others.size());
+        Row ignored;
+        run_one(verbose, p, f, false, ignored, scratch);
+      }
       run_one(*solver, p, f, false, flight, cons);
       const vp::MonitoringSpec m = vigil::testing::random_monitoring(rng);
       vp::TrajectoryProblem q = vp::make_monitoring_problem(m, formulation);
+      if (i == trace && b == 0) {
+        std::fprintf(stderr, "monitoring case %d: %d variables, %d constraints:", i,
+                     q.num_variables(), q.num_constraints());
+        for (const auto& bl : q.blocks())
+          std::fprintf(stderr, " %s%d", vp::to_string(bl.kind), bl.count);
+        std::fprintf(stderr, "\n");
+      }
       run_one(*solver, q, m, true, monitoring, cons);
     }
     print("flight", name.c_str(), flight);
@@ -192,6 +251,29 @@ int main(int argc, char** argv) {
     if (worst > 0) {
       print_worst("flight", name.c_str(), flight, worst);
       print_worst("monitoring", name.c_str(), monitoring, worst);
+    }
+    rows.emplace_back(std::move(flight), std::move(monitoring));
+  }
+  if (with_reference) {
+    // What the tolerance costs in optimality: over the cases both certify, the objective found at
+    // `tolerance` minus the one at the reference tolerance (flights relative to the reference's;
+    // monitoring absolute, its optimum being close to 0).
+    std::printf("\ncost at tolerance %g minus cost at %g, cases both certify\n\n",
+                options.tolerance, reference_tolerance);
+    std::printf("| kind | cases | median | p90 | p99 | max |\n|---|---|---|---|---|---|\n");
+    for (int kind = 0; kind < 2; ++kind) {
+      const Row& a = kind == 0 ? rows.front().first : rows.front().second;
+      const Row& ref = kind == 0 ? rows.back().first : rows.back().second;
+      std::vector<double> gap;
+      for (size_t i = 0; i < a.cost.size(); ++i)
+        if (a.holds[i] && ref.holds[i])
+          gap.push_back(kind == 0 ? (a.cost[i] - ref.cost[i]) / std::abs(ref.cost[i])
+                                  : a.cost[i] - ref.cost[i]);
+      if (gap.empty()) continue;
+      std::printf("| %s | %zu | %.2e | %.2e | %.2e | %.2e |\n",
+                  kind == 0 ? "flight (relative)" : "monitoring (absolute)", gap.size(),
+                  percentile(gap, 0.5), percentile(gap, 0.9), percentile(gap, 0.99),
+                  *std::max_element(gap.begin(), gap.end()));
     }
   }
   if (!backends.empty()) {
@@ -215,6 +297,7 @@ int main(int argc, char** argv) {
     int unsafe_f = 0, unsafe_m = 0;
     vigil::planner::PlannerOptions po;
     po.formulation = formulation;
+    po.solver = options;
     if (planner_iterations > 0) po.solver.max_iterations = planner_iterations;
     vigil::planner::Planner planner(po);
     std::mt19937_64 rng(seed);

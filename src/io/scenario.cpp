@@ -55,7 +55,7 @@ const std::vector<Level>& levels() {
       {"target.prediction.heading", {"kind", "width"}},
       {"planner",
        {"degree", "pieces", "end_grading", "clearance_pieces", "backend", "backup_backend",
-        "max_attempts", "screening_margin"}},
+        "max_attempts", "screening_margin", "solver_tolerance"}},
       {"metrics", {"sample_period"}},
       {"faults[]", {"kind", "from", "to", "uav", "sender", "delay"}},
       {"variations",
@@ -638,6 +638,7 @@ mission::Scenario read_scenario(Reader& r, const YAML::Node& root) {
     m.read("clearance_pieces", o.formulation.clearance_pieces);
     m.read_unbounded("screening_margin", o.formulation.screening_margin);
     m.read("max_attempts", o.max_attempts);
+    m.read("solver_tolerance", o.solver.tolerance);
     bool none = false;
     if (auto b = m.get("backend")) o.backend = read_backend(r, *b, "planner.backend", false, none);
     if (auto b = m.get("backup_backend")) {
@@ -875,6 +876,7 @@ Json scenario_to_json(const mission::Scenario& s) {
   planner["backup_backend"] = pl.backup_backend ? backend_name(*pl.backup_backend) : "none";
   planner["max_attempts"] = pl.max_attempts;
   planner["screening_margin"] = number(pl.formulation.screening_margin);
+  planner["solver_tolerance"] = number(pl.solver.tolerance);
   j["planner"] = std::move(planner);
 
   j["metrics"] = Json::object();

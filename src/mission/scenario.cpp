@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include "vigil/bernstein/curve.hpp"
 #include "vigil/mission/mission.hpp"
@@ -99,6 +100,10 @@ std::optional<std::string> Scenario::validate() const {
     // The planner names its fields as in C++; the scenario file's keys are planner.<field>.
     for (const char* cxx : {"FormulationOptions.", "PlannerOptions."})
       if (why->rfind(cxx, 0) == 0) return "planner." + why->substr(std::string(cxx).size());
+    // The one solver option a scenario sets.
+    constexpr std::string_view kTolerance = "Options::tolerance ";
+    if (why->rfind(kTolerance, 0) == 0)
+      return "planner.solver_tolerance " + why->substr(kTolerance.size());
     return "planner: " + *why;
   }
   if (!std::isfinite(metrics_sample_period) || !(metrics_sample_period > 0.0) ||

@@ -110,6 +110,12 @@ const char* to_string(PlanStatus s) {
   return "unknown";
 }
 
+solver::Options planner_solver_options() {
+  solver::Options o;
+  o.tolerance = kPlannerSolverTolerance;
+  return o;
+}
+
 std::optional<std::string> PlannerOptions::validate() const {
   if (auto why = formulation.validate()) return why;
   if (auto why = solver.validate()) return why;

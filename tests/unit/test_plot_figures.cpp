@@ -288,8 +288,10 @@ TEST_F(PlotFigures, MapHasEqualAspectOnThePage) {
   const Eigen::Vector2d o0 = tr.to_device({0.0, 0.0});
   EXPECT_NEAR((tr.to_device({1.0, 0.0}) - o0).norm(), (tr.to_device({0.0, 1.0}) - o0).norm(), 1e-9);
 
-  // The no-fly disc around the target at t, measured on the raster: as wide as it is tall, and
-  // 2 R_T across.
+  // The no-fly disc around the target at t, measured on the raster: its fill as wide as it is
+  // tall, and R_T in radius to within its outline's width. Each half-extent is the larger of its
+  // two sides, so that something drawn over one side of the disc (the target's star and path are
+  // drawn over its centre) does not shorten it.
   const Png img(dir / "map_t050.png");
   ASSERT_TRUE(img.ok());
   const Eigen::Vector2d c = tr.to_device(motion_->at(50.0).position);
@@ -298,10 +300,17 @@ TEST_F(PlotFigures, MapHasEqualAspectOnThePage) {
   int x0 = 1 << 30, x1 = -1, y0 = 1 << 30, y1 = -1;
   // Disc fill: grey 0.55 at opacity 0.45 over white.
   const int fill = static_cast<int>(std::lround(255.0 * (1.0 - 0.45 + 0.45 * 0.55)));
+  auto is_fill = [&](int x, int y) {
+    const auto p = img.at(x, y);
+    return std::abs(p[0] - fill) <= 2 && std::abs(p[1] - fill) <= 2 && std::abs(p[2] - fill) <= 2;
+  };
   for (int y = static_cast<int>(c.y()) - reach; y <= static_cast<int>(c.y()) + reach; ++y)
     for (int x = static_cast<int>(c.x()) - reach; x <= static_cast<int>(c.x()) + reach; ++x) {
-      const auto p = img.at(x, y);
-      if (std::abs(p[0] - fill) <= 2 && std::abs(p[1] - fill) <= 2 && std::abs(p[2] - fill) <= 2) {
+      // The antialiased outline passes through the fill's grey too, in isolated pixels: a disc
+      // pixel has at least two fill pixels among its four neighbours.
+      const int neighbours =
+          is_fill(x - 1, y) + is_fill(x + 1, y) + is_fill(x, y - 1) + is_fill(x, y + 1);
+      if (is_fill(x, y) && neighbours >= 2) {
         x0 = std::min(x0, x);
         x1 = std::max(x1, x);
         y0 = std::min(y0, y);
@@ -309,9 +318,11 @@ TEST_F(PlotFigures, MapHasEqualAspectOnThePage) {
       }
     }
   ASSERT_GE(x1, x0);
-  const double w = x1 - x0 + 1, h = y1 - y0 + 1;
-  EXPECT_NEAR(w, h, 2.0);
-  EXPECT_NEAR(w, 2.0 * r, 3.0);
+  // Pixel k covers [k, k + 1) in device units.
+  const double half_w = std::max(c.x() - x0, x1 + 1 - c.x());
+  const double half_h = std::max(c.y() - y0, y1 + 1 - c.y());
+  EXPECT_NEAR(half_w, half_h, 1.0);
+  EXPECT_NEAR(half_w, r, 2.0);
   EXPECT_GT(r, 8.0);  // the disc is big enough for the measurement to mean something
 }
 

@@ -37,9 +37,24 @@ enum class Backend {
 };
 const char* to_string(Backend b);
 
+/// The solver options a planner starts from: solver::Options with the scaled KKT tolerance at
+/// kPlannerSolverTolerance instead of the solver's general-purpose 1e-8.
+///
+/// A plan is accepted on its certificate, which is exact and independent of the solver's
+/// tolerances (the constraint tolerance, 1e-7 absolute, is kept); the KKT tolerance only decides
+/// how close to optimal the certified trajectory is. On the 1000 random problems of
+/// bench/bench_planner.cpp, 1e-5 instead of 1e-8 took the mean interior-point iterations from
+/// 19.6 to 16.9 (flights) and 5.1 to 4.3 (monitoring) with the same certified rate; the flights'
+/// cost rose by a median 4e-5 (p99 0.4 %) of its optimum. On the paper's three scenarios the
+/// missions' iterations fell by 17–19 % with the same coverage, view fraction and line-of-sight
+/// error to 1e-4 rad (docs/formulation.md, "Solver tolerance").
+inline constexpr double kPlannerSolverTolerance = 1e-5;
+solver::Options planner_solver_options();
+
 struct PlannerOptions {
   problems::FormulationOptions formulation;
-  solver::Options solver;
+  /// Default planner_solver_options().
+  solver::Options solver = planner_solver_options();
   Backend backend = Backend::kDenseInteriorPoint;
   /// A second back end tried from the same start whenever the first one's result does not
   /// certify (before the entry angle is changed); nullopt for none. Default: SLSQP, when built.
