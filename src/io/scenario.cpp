@@ -39,7 +39,7 @@ const std::vector<Level>& levels() {
       {"uav.camera", {"half_angle"}},
       {"monitoring",
        {"first_start", "window", "outer_radius", "no_fly_radius", "monitoring_speed",
-        "replan_threshold", "min_replan_horizon", "end_clearance"}},
+        "replan_threshold", "min_replan_horizon", "end_clearance", "continuation_horizon"}},
       {"target", {"initial", "commands", "random", "measurement", "prediction"}},
       {"target.initial", {"position", "heading", "speed", "turn_rate"}},
       {"target.commands[]", {"t", "speed", "turn_rate", "heading", "jump"}},
@@ -540,6 +540,7 @@ mission::Scenario read_scenario(Reader& r, const YAML::Node& root) {
     m.read("monitoring_speed", o.monitoring_speed);
     m.read("replan_threshold", o.replan_threshold);
     m.read("min_replan_horizon", o.min_replan_horizon);
+    m.read("continuation_horizon", o.continuation_horizon);
     if (auto v = m.get("end_clearance")) {
       if (v->IsScalar() && v->Scalar() == "auto")
         o.end_clearance = std::nullopt;
@@ -815,6 +816,7 @@ Json scenario_to_json(const mission::Scenario& s) {
   m["min_replan_horizon"] = number(s.monitoring.min_replan_horizon);
   m["end_clearance"] =
       s.monitoring.end_clearance ? number(*s.monitoring.end_clearance) : Json("auto");
+  m["continuation_horizon"] = number(s.monitoring.continuation_horizon);
   j["monitoring"] = std::move(m);
 
   Json t = Json::object();

@@ -45,7 +45,8 @@ void FleetBoard::publish(int uav, const Curve2d& piece) {
   e.push_back({t, piece.tf(), piece});
 }
 
-std::vector<problems::Broadcast> FleetBoard::others(int self, double a, double b) const {
+std::vector<problems::Broadcast> FleetBoard::others(int self, double a, double b,
+                                                    double continuation) const {
   std::vector<problems::Broadcast> out;
   for (size_t j = 0; j < entries_.size(); ++j) {
     if (static_cast<int>(j) == self) continue;
@@ -53,6 +54,20 @@ std::vector<problems::Broadcast> FleetBoard::others(int self, double a, double b
       const double lo = std::max(x.from, a), hi = std::min(x.to, b);
       if (lo < hi) out.push_back({static_cast<int>(j), x.curve.restrict(lo, hi)});
     }
+    if (!(continuation > 0.0) || entries_[j].empty()) continue;
+    const Entry& last = entries_[j].back();
+    const double lo = std::max(last.to, a), hi = std::min(last.to + continuation, b);
+    if (!(lo < hi)) continue;
+    // The next piece starts with the last one's end position, velocity and acceleration: their
+    // Taylor polynomial p + v τ + a τ²/2 (a quadratic Bézier on [te, te + H]) is where it goes
+    // first, whatever it is planned to do.
+    const auto st = problems::UavState::on(last.curve, last.to);
+    const double h = continuation;
+    Curve2d::ControlPoints cp(2, 3);
+    cp.col(0) = st.position;
+    cp.col(1) = st.position + 0.5 * h * st.velocity;
+    cp.col(2) = st.position + h * st.velocity + 0.5 * h * h * st.acceleration;
+    out.push_back({static_cast<int>(j), Curve2d(cp, last.to, last.to + h).restrict(lo, hi)});
   }
   return out;
 }

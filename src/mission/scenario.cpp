@@ -82,6 +82,9 @@ std::optional<std::string> Scenario::validate() const {
   if (!std::isfinite(m.min_replan_horizon) || !(m.min_replan_horizon >= 0.0))
     return "monitoring.min_replan_horizon = " + num(m.min_replan_horizon) +
            " s must be finite and >= 0";
+  if (!std::isfinite(m.continuation_horizon) || !(m.continuation_horizon >= 0.0))
+    return "monitoring.continuation_horizon = " + num(m.continuation_horizon) +
+           " s must be finite and >= 0";
   if (m.end_clearance && (!std::isfinite(*m.end_clearance) || !(*m.end_clearance >= 0.0)))
     return "monitoring.end_clearance = " + num(*m.end_clearance) + " m must be finite and >= 0";
   if (auto why = target.validate("target.")) return why;

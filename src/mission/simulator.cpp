@@ -83,8 +83,13 @@ class Simulation {
       for (int i = 0; i < uavs(); ++i) t = std::min(t, piece(i).tf);
       if (!(t < s_.duration)) break;
       const bool measured = receive(t);
-      for (int i = 0; i < uavs(); ++i)
-        if (piece(i).tf <= t) plan_next(i, t);
+      // At a hand-off instant the UAV starting its window plans first: its monitoring piece must
+      // keep the target in view, while the flight of the UAV leaving has the freedom to keep
+      // clear of it (planned the other way round, the flight broadcast first could take the only
+      // room the monitoring piece had).
+      for (const PieceKind ending : {PieceKind::kFlight, PieceKind::kMonitoring})
+        for (int i = 0; i < uavs(); ++i)
+          if (piece(i).tf <= t && piece(i).intended == ending) plan_next(i, t);
       if (measured)
         for (int i = 0; i < uavs(); ++i) maybe_replan(i, t);
       report(progress, t);
@@ -307,7 +312,7 @@ class Simulation {
       f.no_fly_radius = no_fly;
       f.monitoring_speed = s_.monitoring.monitoring_speed;
       f.limits = s_.limits;
-      f.others = view(i).others(i, t, tf);
+      f.others = view(i).others(i, t, tf, s_.monitoring.continuation_horizon);
       r = u.planner.plan_flight(f, warm, previous);
     } else {
       problems::MonitoringSpec m;
@@ -319,7 +324,7 @@ class Simulation {
       m.no_fly_radius = no_fly;
       m.monitoring_speed = s_.monitoring.monitoring_speed;
       m.limits = s_.limits;
-      m.others = view(i).others(i, t, tf);
+      m.others = view(i).others(i, t, tf, s_.monitoring.continuation_horizon);
       m.end_clearance = s_.monitoring.end_clearance.value_or(default_end_clearance());
       r = u.planner.plan_monitoring(m, warm, previous);
     }

@@ -281,3 +281,20 @@ TEST(CampaignRegressions, NoMissionStopsAfterAPieceThatEndsTowardsASpeedBound) {
     EXPECT_EQ(r.dense.violations, 0) << seed;
   }
 }
+
+// Found when the planner's solver tolerance changed (tests/cli/campaign.yaml, seed 105): UAV 2's
+// flight, planned at t = 1 s against UAV 1's flight ending at 40 s, passed 0.8 s later through
+// where UAV 1 starts its window, and no monitoring piece from UAV 1's hand-off state could keep
+// D_s from it (a window lost, a piece flown uncertified). Planners now also keep clear of each
+// other UAV's predicted continuation (monitoring.continuation_horizon) and, at a hand-off instant,
+// the UAV starting its window plans before the one leaving it.
+TEST(CampaignRegressions, AFlightKeepsClearOfWhereAnotherUavStartsItsWindow) {
+  const vm::Scenario base =
+      io::load_scenario(std::filesystem::path(VIGIL_SOURCE_DIR) / "tests/cli/campaign.yaml");
+  const vm::CampaignRecord r = *vm::run_campaign_mission(base, 105);
+  ASSERT_EQ(r.outcome, "flown") << r.message;
+  EXPECT_EQ(r.metrics.coverage, 1.0);
+  EXPECT_EQ(r.dense.uncertified, 0);
+  EXPECT_EQ(r.dense.violations, 0);
+  EXPECT_GE(r.metrics.min_separation, base.limits.separation_min);
+}

@@ -49,6 +49,7 @@ void expect_same(const vm::Scenario& a, const vm::Scenario& b) {
   EXPECT_EQ(ma.monitoring_speed, mb.monitoring_speed);
   EXPECT_EQ(ma.replan_threshold, mb.replan_threshold);
   EXPECT_EQ(ma.min_replan_horizon, mb.min_replan_horizon);
+  EXPECT_EQ(ma.continuation_horizon, mb.continuation_horizon);
   EXPECT_EQ(ma.end_clearance, mb.end_clearance);
   const auto &ta = a.target, &tb = b.target;
   EXPECT_EQ(ta.initial.time, tb.initial.time);
@@ -250,6 +251,7 @@ TEST(IoScenario, JsonRoundTripIsExact) {
   s.limits.separation_min = 1.0000000000000002;
   s.camera_half_angle = 0.2;
   s.monitoring.min_replan_horizon = 1.5;
+  s.monitoring.continuation_horizon = 0.75;
   s.monitoring.end_clearance = 12.5;
   vt::Command c;  // a second command, with only a turn rate
   c.time = 50.0;

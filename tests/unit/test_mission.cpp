@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "vigil/mission/mission.hpp"
 
@@ -83,6 +84,49 @@ TEST(MissionFleetBoard, APublishedPieceReplacesTheOldOneFromItsStartOn) {
   }
 }
 
+TEST(MissionFleetBoard, ThePredictedContinuationIsTheTaylorPolynomialOfTheLastPiecesEnd) {
+  // UAV 0's last piece: a cubic ending at t = 10 with a nonzero velocity and acceleration.
+  vb::Curve2d::ControlPoints c(2, 4);
+  c << 0, 4, 9, 10, 0, 1, 5, 12;
+  const vb::Curve2d last(c, 4.0, 10.0);
+  vm::FleetBoard board(2);
+  board.publish(0, last);
+  const Eigen::Vector2d p = last(10.0), v = last.derivative()(10.0),
+                        a = last.derivative().derivative()(10.0);
+  // Without a continuation nothing is seen after t = 10.
+  EXPECT_TRUE(board.others(1, 10.0, 20.0).empty());
+  // With H = 1.5 s: one extra piece on [10, 11.5], p + v τ + a τ²/2 exactly, continuous in
+  // position, velocity and acceleration with the broadcast piece.
+  const auto seen = board.others(1, 8.0, 20.0, 1.5);
+  ASSERT_EQ(seen.size(), 2u);
+  const vb::Curve2d& q = seen[1].trajectory;
+  EXPECT_EQ(seen[1].uav, 0);
+  EXPECT_DOUBLE_EQ(q.t0(), 10.0);
+  EXPECT_DOUBLE_EQ(q.tf(), 11.5);
+  for (double tau = 0.0; tau <= 1.5; tau += 0.25) {
+    const Eigen::Vector2d want = p + v * tau + 0.5 * a * tau * tau;
+    EXPECT_NEAR((q(10.0 + tau) - want).norm(), 0.0, 1e-11) << tau;
+  }
+  EXPECT_NEAR((q.derivative()(10.0) - v).norm(), 0.0, 1e-11);
+  EXPECT_NEAR((q.derivative().derivative()(10.0) - a).norm(), 0.0, 1e-10);
+  // Restricted to the asked interval; none when the interval ends before the piece does, or
+  // starts after the continuation.
+  const auto part = board.others(1, 10.5, 11.0, 1.5);
+  ASSERT_EQ(part.size(), 1u);
+  EXPECT_DOUBLE_EQ(part[0].trajectory.t0(), 10.5);
+  EXPECT_DOUBLE_EQ(part[0].trajectory.tf(), 11.0);
+  EXPECT_NEAR((part[0].trajectory(10.75) - q(10.75)).norm(), 0.0, 1e-11);
+  EXPECT_EQ(board.others(1, 5.0, 9.0, 1.5).size(), 1u);
+  EXPECT_TRUE(board.others(1, 12.0, 20.0, 1.5).empty());
+  // Only the last piece is continued: a replan that cuts it moves the continuation with it.
+  board.publish(0, line(6.0, 8.0, last(6.0), {0, 30}));
+  const auto cut = board.others(1, 0.0, 20.0, 1.0);
+  ASSERT_EQ(cut.size(), 3u);
+  EXPECT_DOUBLE_EQ(cut[2].trajectory.t0(), 8.0);
+  EXPECT_DOUBLE_EQ(cut[2].trajectory.tf(), 9.0);
+  EXPECT_NEAR((cut[2].trajectory(8.0) - Eigen::Vector2d(0, 30)).norm(), 0.0, 1e-12);
+}
+
 TEST(MissionScenario, ThePaperScenariosAreValid) {
   for (int n : {1, 2, 3}) {
     const vm::Scenario s = vm::paper_scenario(n);
@@ -119,6 +163,11 @@ TEST(MissionScenario, ValidationNamesTheKeyTheValueAndTheRange) {
   s = vm::paper_scenario(2);
   s.target.commands[0].time = -1.0;  // the scenario file's key is t
   expect_message(s, "target.commands[0].t", "-1");
+  s = vm::paper_scenario(2);
+  s.monitoring.continuation_horizon = -0.5;
+  expect_message(s, "monitoring.continuation_horizon", "-0.5");
+  s.monitoring.continuation_horizon = std::numeric_limits<double>::infinity();
+  expect_message(s, "monitoring.continuation_horizon", "inf");
 }
 
 TEST(MissionScenario, AnUnreachableScheduleIsRejectedWithTheReason) {

@@ -65,8 +65,11 @@ class FleetBoard {
   explicit FleetBoard(int uavs);
   /// Publishes UAV `uav`'s trajectory valid on [piece.t0(), piece.tf()].
   void publish(int uav, const Curve2d& piece);
-  /// Every piece of every UAV except `self` that overlaps [a, b], restricted to the overlap.
-  std::vector<problems::Broadcast> others(int self, double a, double b) const;
+  /// Every piece of every UAV except `self` that overlaps [a, b], restricted to the overlap; with
+  /// `continuation` > 0 (s), also each UAV's predicted continuation for that long after its last
+  /// piece ends (the Taylor polynomial of its end state), where it overlaps [a, b].
+  std::vector<problems::Broadcast> others(int self, double a, double b,
+                                          double continuation = 0.0) const;
 
  private:
   struct Entry {

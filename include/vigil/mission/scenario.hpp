@@ -43,6 +43,13 @@ struct MonitoringOptions {
   /// target's measured speed: the next flight turns away at v_m (advancing at most one turn
   /// radius) while the target closes in during the half turn. Default nullopt.
   std::optional<double> end_clearance;
+  /// A UAV plans to keep D_s also from where each other UAV goes for this long after its last
+  /// broadcast piece ends, s (≥ 0; 0: off): the Taylor polynomial of that piece's end state
+  /// (FleetBoard::others). The next piece of the other UAV starts with that position, velocity
+  /// and acceleration and is planned later; without this a flight could pass where the other UAV
+  /// is bound to be just after its hand-off and leave its monitoring piece no certified start.
+  /// Default 1 s.
+  double continuation_horizon = 1.0;
 };
 
 /// A closed interval [lo, hi] from which a campaign draws a value uniformly (lo == hi: fixed).
