@@ -505,7 +505,6 @@ class ProblemBuilder {
       p_.groups_.push_back(std::move(g));
     }
     p_.finalise();
-    p_.screen();
     return std::move(own_);
   }
 
@@ -552,7 +551,10 @@ class ProblemBuilder {
       }
     }
     if (keep.empty()) return;
-    const QuadraticFamily kept = f.select(keep);
+    // Usually every coefficient depends on x: then f itself is what select() would copy.
+    std::optional<QuadraticFamily> selected;
+    if (keep.size() != static_cast<size_t>(f.size())) selected = f.select(keep);
+    const QuadraticFamily& kept = selected ? *selected : f;
     // Groups: each clearance (the no-fly zone, each other UAV) and each speed bound on its own,
     // all screenable; the turn-rate pair and the camera together, never screened (they are
     // usually active).
@@ -765,6 +767,7 @@ void TrajectoryProblem::finalise() {
   int kmax = 1;
   for (const auto& g : groups_)
     if (g.built) g.family.prepare();
+  screen();  // before the one rebuild: the constraint vector is assembled once per problem
   rebuild();
   for (const auto& s : squared_) {
     s.residual.prepare();
@@ -792,17 +795,13 @@ void TrajectoryProblem::rebuild() {
 
 void TrajectoryProblem::screen() {
   if (!std::isfinite(screening_margin_)) return;
-  bool changed = false;
   Vector v;
   for (auto& g : groups_) {
     if (!g.screenable || !g.built) continue;
     v.resize(g.family.size());
     g.family.values(initial_, v);
-    const bool far = v.minCoeff() >= g.threshold;
-    changed = changed || far == g.enabled;
-    g.enabled = !far;
+    g.enabled = !(v.minCoeff() >= g.threshold);
   }
-  if (changed) rebuild();
 }
 
 int TrajectoryProblem::screened_out() const {

@@ -234,9 +234,9 @@ class TrajectoryProblem final : public solver::Problem {
  private:
   friend class ProblemBuilder;
   TrajectoryProblem() = default;
-  void finalise();
-  void rebuild();  // constraints_ and blocks_ from the enabled groups
-  void screen();   // disables the screenable groups far from the initial guess
+  void finalise();  // screens, then assembles the constraints
+  void rebuild();   // constraints_ and blocks_ from the enabled groups
+  void screen();    // disables the screenable groups far from the initial guess (no rebuild)
 
   /// Constraints that are enabled or screened out together.
   struct Group {
