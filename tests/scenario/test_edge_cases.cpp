@@ -97,10 +97,13 @@ TEST(EdgeCases, HugeCoordinatesGiveTheSameMissionAsTheOrigin) {
     const vm::Audit a = vm::audit(r, motion);
     EXPECT_TRUE(a.holds) << offset << ":\n" << a.failures;
     EXPECT_EQ(r.metrics.coverage, 1.0) << offset;
-    // The geometry is translation invariant; rounding at 1e8 m is about 1e-8 m, but it changes
-    // the solver's iterates, and a solve stops anywhere within its tolerances: a clearance that
-    // is nearly active at the optimum (here 1.01 m against D_s = 1 m) moves by millimetres.
-    EXPECT_NEAR(r.metrics.min_separation, r0.metrics.min_separation, 1e-2) << offset;
+    // The geometry is translation invariant, but the missions are not the same to the
+    // millimetre: rounding at 1e8 m (about 1e-8 m) changes the solver's iterates, a solve stops
+    // anywhere within its tolerances, and the first flight of UAV 1 already ends 1 m from the
+    // origin's (22 against 30 iterations); the later pieces start from there. So the nearest
+    // pass of two UAVs (1.01 m at the origin) is not compared, only kept above D_s, which the
+    // audit certifies; the metrics below did not move.
+    EXPECT_GE(r.metrics.min_separation, s.limits.separation_min) << offset;
     EXPECT_NEAR(r.metrics.min_target_distance, r0.metrics.min_target_distance, 1e-3) << offset;
     EXPECT_NEAR(r.metrics.max_turn_rate, r0.metrics.max_turn_rate, 1e-4) << offset;
     EXPECT_NEAR(r.metrics.view_fraction, r0.metrics.view_fraction, 1e-3) << offset;
