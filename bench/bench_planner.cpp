@@ -200,10 +200,13 @@ int main(int argc, char** argv) {
   if (which == "all" || which == "ipm")
     backends.emplace_back("dense-interior-point",
                           std::make_unique<vs::DenseInteriorPoint>(options));
-  const bool with_reference = reference_tolerance != 0.0 && !backends.empty();
-  if (with_reference)
+  // The reference row's index (it runs right after the interior point, before SLSQP), or 0.
+  size_t reference_row = 0;
+  if (reference_tolerance != 0.0 && !backends.empty()) {
+    reference_row = backends.size();
     backends.emplace_back("ipm, tol " + fmt_g(reference_tolerance),
                           std::make_unique<vs::DenseInteriorPoint>(reference));
+  }
   if ((which == "all" || which == "slsqp") && vs::NloptSlsqp::available())
     backends.emplace_back("nlopt-slsqp", std::make_unique<vs::NloptSlsqp>(options));
 
@@ -254,7 +257,7 @@ int main(int argc, char** argv) {
     }
     rows.emplace_back(std::move(flight), std::move(monitoring));
   }
-  if (with_reference) {
+  if (reference_row > 0) {
     // What the tolerance costs in optimality: over the cases both certify, the objective found at
     // `tolerance` minus the one at the reference tolerance (flights relative to the reference's;
     // monitoring absolute, its optimum being close to 0).
@@ -263,7 +266,7 @@ int main(int argc, char** argv) {
     std::printf("| kind | cases | median | p90 | p99 | max |\n|---|---|---|---|---|---|\n");
     for (int kind = 0; kind < 2; ++kind) {
       const Row& a = kind == 0 ? rows.front().first : rows.front().second;
-      const Row& ref = kind == 0 ? rows.back().first : rows.back().second;
+      const Row& ref = kind == 0 ? rows[reference_row].first : rows[reference_row].second;
       std::vector<double> gap;
       for (size_t i = 0; i < a.cost.size(); ++i)
         if (a.holds[i] && ref.holds[i])

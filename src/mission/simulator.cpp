@@ -301,6 +301,8 @@ class Simulation {
     for (int k = 0; k < static_cast<int>(stale_.size()); ++k)
       if (k != i && stale_[i][k]) stale_senders.push_back(k);
     const auto wall = std::chrono::steady_clock::now();
+    std::vector<problems::Broadcast> others =
+        view(i).others(i, t, tf, s_.monitoring.continuation_horizon);
     planner::PlanResult r;
     if (kind == PieceKind::kFlight) {
       problems::FlightSpec f;
@@ -312,7 +314,7 @@ class Simulation {
       f.no_fly_radius = no_fly;
       f.monitoring_speed = s_.monitoring.monitoring_speed;
       f.limits = s_.limits;
-      f.others = view(i).others(i, t, tf, s_.monitoring.continuation_horizon);
+      f.others = std::move(others);
       r = u.planner.plan_flight(f, warm, previous);
     } else {
       problems::MonitoringSpec m;
@@ -324,7 +326,7 @@ class Simulation {
       m.no_fly_radius = no_fly;
       m.monitoring_speed = s_.monitoring.monitoring_speed;
       m.limits = s_.limits;
-      m.others = view(i).others(i, t, tf, s_.monitoring.continuation_horizon);
+      m.others = std::move(others);
       m.end_clearance = s_.monitoring.end_clearance.value_or(default_end_clearance());
       r = u.planner.plan_monitoring(m, warm, previous);
     }
