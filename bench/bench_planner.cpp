@@ -1,13 +1,17 @@
 // Planner benchmark: per problem kind and back end, the distribution of wall time (solve +
 // certificate), iterations and the certified-success rate over a seeded random set of flight and
-// monitoring problems (tests/support/planning_cases.hpp). Single solves, no retries: this measures
-// the back ends, not the fallback chain.
+// monitoring problems (tests/support/planning_cases.hpp): single solves, no retries (the back
+// ends), then the planner with each back end as its main one (retries and fallbacks: what a
+// mission gets).
 //
 //   vigil_bench_planner [--cases N] [--seed S] [--backend ipm|slsqp|all] [--pieces K]
 //                       [--degree N] [--end-grading G] [--worst K] [--planner-iterations N]
-//                       [--trace K] [--tolerance T] [--reference-tolerance T]
-// --worst: list the K slowest single solves; --trace: print the interior-point iterations of
-// flight case K and the constraint blocks of monitoring case K (to stderr); --tolerance: the
+//                       [--trace K] [--tolerance T] [--reference-tolerance T] [--no-backup]
+// --worst: list the K slowest single solves and planned flights (each flight's solver runs: I/S
+// = interior point/SLSQP, f = fallback piece, start index, iterations, +/- certified);
+// --trace: print the constraints the start guess of flight case K violates (value, gradient
+// norm), its interior-point iterations and the constraint blocks of monitoring case K (to
+// stderr); --no-backup: the interior-point planner without its SLSQP backup; --tolerance: the
 // back ends' scaled KKT tolerance (default the planner's, planner::kPlannerSolverTolerance), for
 // the single-solve and the planner rows; --reference-tolerance: one more interior-point row at
 // this tolerance, and the cost difference between the two; --planner-iterations: the planner rows'
@@ -145,6 +149,7 @@ int main(int argc, char** argv) {
   std::string which = "all";
   int worst = 0;
   int planner_iterations = 0;  // 0: the solver's default
+  bool no_backup = false;      // planner rows without the backup back end
   int trace = -1;              // case whose interior-point flight solve prints its iterations
   // The back ends run with the planner's solver options (its KKT tolerance, not the solver's
   // general-purpose default), so that these rows measure what a mission solves.
@@ -160,6 +165,8 @@ int main(int argc, char** argv) {
       which = argv[++i];
     else if (!std::strcmp(argv[i], "--worst") && i + 1 < argc)
       worst = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--no-backup"))
+      no_backup = true;
     else if (!std::strcmp(argv[i], "--planner-iterations") && i + 1 < argc)
       planner_iterations = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--pieces") && i + 1 < argc)
@@ -179,7 +186,7 @@ int main(int argc, char** argv) {
           stderr,
           "usage: %s [--cases N] [--seed S] [--backend ipm|slsqp|all] [--pieces K] "
           "[--degree N] [--end-grading G] [--worst K] [--planner-iterations N] [--trace K] "
-          "[--tolerance T] [--reference-tolerance T]\n",
+          "[--tolerance T] [--reference-tolerance T] [--no-backup]\n",
           argv[0]);
       return 2;
     }
@@ -235,6 +242,20 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "case %d: %d variables, %d constraints, %zu others\n", i,
                      p.num_variables(), p.num_constraints(), f.others.size());
         Row ignored;
+        {
+          // The violated constraints at the start: block, index, value, gradient norm.
+          const int mm = p.num_constraints(), nn = p.num_variables();
+          vs::Vector c(mm);
+          vs::Matrix jt(nn, mm);
+          p.constraints_jacobian_t(p.initial_guess(), c, jt);
+          for (const auto& bl : p.blocks())
+            for (int k = 0; k < bl.count; ++k)
+              if (c[bl.first + k] < 0.0)
+                std::fprintf(stderr,
+                             "  start violates %s other %d coeff %d/%d: %.3g, |grad| %.3g\n",
+                             vp::to_string(bl.kind), bl.other, k, bl.count, c[bl.first + k],
+                             jt.col(bl.first + k).norm());
+        }
         run_one(verbose, p, f, false, ignored, scratch);
       }
       run_one(*solver, p, f, false, flight, cons);
@@ -293,15 +314,26 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
   // The planner as a mission uses it: retries (time-warped start guesses, rotated entry angles,
-  // the backup back end) and the certified fallbacks. "certified" = status success; the rest
-  // ended in a certified fallback unless counted under "unsafe".
-  {
+  // the backup back end) and the certified fallbacks, with each selected back end as the main
+  // one (the interior point with SLSQP as its backup unless --no-backup; SLSQP alone).
+  // "certified" = status success; the rest ended in a certified fallback unless counted under
+  // "unsafe".
+  std::vector<vigil::planner::Backend> mains;
+  if (which == "all" || which == "ipm")
+    mains.push_back(vigil::planner::Backend::kDenseInteriorPoint);
+  if ((which == "all" || which == "slsqp") && vs::NloptSlsqp::available())
+    mains.push_back(vigil::planner::Backend::kNloptSlsqp);
+  for (const auto main_backend : mains) {
+    const bool ipm = main_backend == vigil::planner::Backend::kDenseInteriorPoint;
+    const char* label = ipm ? "planner (ipm+retries)" : "planner (slsqp+retries)";
     Row flight, monitoring;
     int unsafe_f = 0, unsafe_m = 0;
     vigil::planner::PlannerOptions po;
     po.formulation = formulation;
     po.solver = options;
+    po.backend = main_backend;
     if (planner_iterations > 0) po.solver.max_iterations = planner_iterations;
+    if (no_backup || !ipm) po.backup_backend.reset();
     vigil::planner::Planner planner(po);
     std::mt19937_64 rng(seed);
     auto record = [](const vigil::planner::PlanResult& r, Row& row, int& unsafe) {
@@ -326,20 +358,30 @@ int main(int argc, char** argv) {
           ++rotated;
       }
       record(r, flight, unsafe_f);
+      // The solver runs in order: I = interior point, S = SLSQP; start index; iterations;
+      // + certified, - not.
+      std::string d = std::string(vigil::planner::to_string(r.status)) + ",";
+      for (const auto& sr : r.solves)
+        d += std::string(" ") + (sr.backend == vigil::planner::Backend::kNloptSlsqp ? "S" : "I") +
+             (sr.fallback ? "f" : "") + std::to_string(sr.attempt) + ":" +
+             std::to_string(sr.iterations) + (sr.certified ? "+" : "-");
+      flight.detail.push_back(std::move(d));
       const vp::MonitoringSpec m = vigil::testing::random_monitoring(rng);
       record(planner.plan_monitoring(m), monitoring, unsafe_m);
     }
-    print("flight", "planner (ipm+retries)", flight);
-    print("monitoring", "planner (ipm+retries)", monitoring);
+    print("flight", label, flight);
+    print("monitoring", label, monitoring);
     std::printf(
-        "\nplanner rows: wall time includes building the problems, every retry and the "
-        "certificates; \"converged\" = flyable (success or certified fallback); no safe plan: "
-        "%d flights, %d monitoring pieces\n",
-        unsafe_f, unsafe_m);
+        "\n%s: wall time includes building the problems, every retry and the certificates; "
+        "\"converged\" = flyable (success or certified fallback); no safe plan: %d flights, %d "
+        "monitoring pieces\n",
+        label, unsafe_f, unsafe_m);
     std::printf(
         "flight successes: %d at the first solve, %d at a later start with the requested entry "
         "angle, %d at a rotated entry angle\n",
         first_solve, same_angle, rotated);
+    if (worst > 0) print_worst("flight", label, flight, worst);
+    std::printf("\n");
   }
   return 0;
 }

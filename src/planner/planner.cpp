@@ -113,6 +113,8 @@ const char* to_string(PlanStatus s) {
 solver::Options planner_solver_options() {
   solver::Options o;
   o.tolerance = kPlannerSolverTolerance;
+  o.max_infeasible_iterations = kPlannerMaxInfeasibleIterations;
+  o.stall_iterations = kPlannerStallIterations;
   return o;
 }
 
@@ -168,7 +170,9 @@ struct Planner::Impl {
   }
 
   /// Solves one problem from x0 with the main back end, then (if that does not certify) the
-  /// backup; certifies and records each. Returns the last candidate (certified or not).
+  /// backup; certifies and records each. Returns the last candidate (certified or not). For the
+  /// safe pieces of the fallback chain; the attempts of the requested piece run the main back
+  /// end alone (run_with) and the backup once after them (try_backup).
   Candidate run(TrajectoryProblem& problem, const Eigen::VectorXd& x0, const CertificateSpec& cspec,
                 int attempt, bool fallback, double entry_angle, PlanResult& out) {
     Candidate c =
@@ -210,6 +214,32 @@ struct Planner::Impl {
     rec.certified = c.certificate.holds;
     out.solves.push_back(rec);
     return c;
+  }
+
+  /// Step 3 of the chain: the backup back end, once, on the requested problem from its first
+  /// start. Returns the candidate if it is acceptable; otherwise it goes to `best`.
+  std::optional<Candidate> try_backup(TrajectoryProblem& problem, const Eigen::VectorXd& x0,
+                                      const CertificateSpec& cspec, double entry_angle,
+                                      std::optional<Candidate>& best, PlanResult& out) {
+    if (!backup) return std::nullopt;
+    Candidate c = run_with(*backup, backup_kind, problem, x0, cspec, 0, false, entry_angle, out);
+    if (c.acceptable()) return c;
+    consider(best, std::move(c));
+    return std::nullopt;
+  }
+
+  std::string backup_message() const {
+    return std::string("solved by the backup back end ") + to_string(backup_kind);
+  }
+
+  /// `out` becomes the success `c` (acceptable), with `message`.
+  static void succeed(Candidate&& c, std::string message, PlanResult& out) {
+    out.status = PlanStatus::kSuccess;
+    out.trajectory = std::move(c.trajectory);
+    out.certificate = std::move(c.certificate);
+    out.cost = c.cost;
+    out.entry_angle = c.entry_angle;
+    out.message = std::move(message);
   }
 
   /// A solver run that the fault injection makes fail: recorded like a failed solve, no point.
@@ -437,46 +467,64 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
       certificate_spec(spec.limits, spec.target, spec.no_fly_radius, std::nullopt, spec.others,
                        options_.certificate_tolerance);
   std::optional<Impl::Candidate> best;
-  // Attempts: the requested entry angle α from the warm start (if any), the problem's start
-  // guess and its alternative guesses (the same path, time-warped), then α + δ, α − δ, α + 2δ, …
-  // from the start guess.
-  std::optional<TrajectoryProblem> problem;
-  int angle_index = -1;
-  const int first = warm_start && warm_start->degree() == options_.formulation.degree ? 1 : 0;
-  for (int attempt = 0; attempt < options_.max_attempts; ++attempt) {
-    const int variants =
-        first + (problem ? 1 + static_cast<int>(problem->alternative_guesses().size()) : 1);
-    const int want_angle = attempt < variants ? 0 : attempt - variants + 1;
-    const int variant = want_angle == 0 ? attempt - first : 0;  // −1: the warm start
-    const int k = (want_angle + 1) / 2;
-    const double alpha =
-        spec.entry_angle + (want_angle % 2 == 1 ? 1 : -1) * k * options_.retry_angle_step;
-    if (want_angle != angle_index) {
-      FlightSpec s = spec;
-      s.entry_angle = alpha;
-      problem.emplace(problems::make_flight_problem(s, options_.formulation));
-      angle_index = want_angle;
+  // The requested problem: built once, kept for the backup back end.
+  TrajectoryProblem requested = problems::make_flight_problem(spec, options_.formulation);
+  if (!requested.start_violations().empty()) {
+    report_start_violations(requested, out);  // no entry angle changes the start
+  } else {
+    // Attempts as (entry angle index, start): index j ≥ 1 is α + δ, α − δ, α + 2δ, … for
+    // j = 1, 2, 3, 4, …; start −1 is the warm start, 0 the problem's start guess, v ≥ 1 its
+    // alternative guesses (the same path, time-warped). Order: every start at the requested α,
+    // then the other angles from their start guesses. (Trying α ± δ before the time-warped
+    // guesses made the planner's p99 0.3 ms shorter on the random set but rotated the hand-off
+    // of 17 instead of 7 of its 1000 flights, and the 1000-seed campaign's full-coverage count
+    // was 764 instead of 771.)
+    const bool warm = warm_start && warm_start->degree() == options_.formulation.degree;
+    std::vector<std::pair<int, int>> order;
+    if (warm) order.push_back({0, -1});
+    order.push_back({0, 0});
+    for (int v = 1; v <= static_cast<int>(requested.alternative_guesses().size()); ++v)
+      order.push_back({0, v});
+    for (int j = 1; static_cast<int>(order.size()) < options_.max_attempts; ++j)
+      order.push_back({j, 0});
+    order.resize(std::min<size_t>(order.size(), static_cast<size_t>(options_.max_attempts)));
+    std::optional<TrajectoryProblem> rotated;
+    int rotated_index = 0;
+    for (size_t attempt = 0; attempt < order.size(); ++attempt) {
+      const auto [j, variant] = order[attempt];
+      const int k = (j + 1) / 2;
+      const double alpha = spec.entry_angle + (j % 2 == 1 ? 1 : -1) * k * options_.retry_angle_step;
+      if (j != 0 && j != rotated_index) {
+        FlightSpec s = spec;
+        s.entry_angle = alpha;
+        rotated.emplace(problems::make_flight_problem(s, options_.formulation));
+        rotated_index = j;
+      }
+      TrajectoryProblem& problem = j == 0 ? requested : *rotated;
+      if (!problem.start_violations().empty()) continue;  // this angle's fixed end violates
+      const Eigen::VectorXd x0 = variant < 0    ? problem.decision_from(*warm_start)
+                                 : variant == 0 ? problem.initial_guess()
+                                                : problem.alternative_guesses()[variant - 1];
+      Impl::Candidate c = impl_->run_with(*impl_->main, impl_->main_kind, problem, x0, cspec,
+                                          static_cast<int>(attempt), false, alpha, out);
+      if (c.acceptable()) {
+        Impl::succeed(
+            std::move(c),
+            j == 0 ? "" : "entry angle rotated by " + num(alpha - spec.entry_angle) + " rad", out);
+        out.wall_time = seconds_since(t_start);
+        return out;
+      }
+      Impl::consider(best, std::move(c));
     }
-    if (!problem->start_violations().empty()) {
-      report_start_violations(*problem, out);
-      break;  // no entry angle changes the start
+    if (impl_->backup) {
+      const Eigen::VectorXd x0 =
+          warm ? requested.decision_from(*warm_start) : requested.initial_guess();
+      if (auto c = impl_->try_backup(requested, x0, cspec, spec.entry_angle, best, out)) {
+        Impl::succeed(std::move(*c), impl_->backup_message(), out);
+        out.wall_time = seconds_since(t_start);
+        return out;
+      }
     }
-    const Eigen::VectorXd x0 = variant < 0    ? problem->decision_from(*warm_start)
-                               : variant == 0 ? problem->initial_guess()
-                                              : problem->alternative_guesses()[variant - 1];
-    Impl::Candidate c = impl_->run(*problem, x0, cspec, attempt, false, alpha, out);
-    if (c.acceptable()) {
-      out.status = PlanStatus::kSuccess;
-      out.trajectory = std::move(c.trajectory);
-      out.certificate = std::move(c.certificate);
-      out.cost = c.cost;
-      out.entry_angle = alpha;
-      out.message =
-          want_angle == 0 ? "" : "entry angle rotated by " + num(alpha - spec.entry_angle) + " rad";
-      out.wall_time = seconds_since(t_start);
-      return out;
-    }
-    Impl::consider(best, std::move(c));
   }
   impl_->fall_back(options_, spec.start, spec.tf, spec.target, spec.no_fly_radius, spec.limits,
                    spec.others, previous, cspec, "flight", best, out);
@@ -504,6 +552,7 @@ PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
       options_.certificate_tolerance);
   std::optional<Impl::Candidate> best;
   TrajectoryProblem problem = problems::make_monitoring_problem(spec, options_.formulation);
+  Eigen::VectorXd first_start;  // attempt 0's, for the backup back end
   if (problem.start_violations().empty()) {
     // Attempts: the warm start (if any), the start guess, its alternatives (slower, faster),
     // then the start guess with a raised speed regulariser.
@@ -522,16 +571,23 @@ PlanResult Planner::plan_monitoring(const MonitoringSpec& spec,
         problem = problems::make_monitoring_problem(s, options_.formulation);
         x0 = problem.initial_guess();
       }
-      Impl::Candidate c = impl_->run(problem, x0, cspec, attempt, false, 0.0, out);
+      if (attempt == 0) first_start = x0;
+      Impl::Candidate c = impl_->run_with(*impl_->main, impl_->main_kind, problem, x0, cspec,
+                                          attempt, false, 0.0, out);
       if (c.acceptable()) {
-        out.status = PlanStatus::kSuccess;
-        out.trajectory = std::move(c.trajectory);
-        out.certificate = std::move(c.certificate);
-        out.cost = c.cost;
+        Impl::succeed(std::move(c), "", out);
         out.wall_time = seconds_since(t_start);
         return out;
       }
       Impl::consider(best, std::move(c));
+    }
+    if (impl_->backup) {
+      TrajectoryProblem requested = problems::make_monitoring_problem(spec, options_.formulation);
+      if (auto c = impl_->try_backup(requested, first_start, cspec, 0.0, best, out)) {
+        Impl::succeed(std::move(*c), impl_->backup_message(), out);
+        out.wall_time = seconds_since(t_start);
+        return out;
+      }
     }
   } else {
     report_start_violations(problem, out);

@@ -187,9 +187,10 @@ class ProblemBuilder {
   explicit ProblemBuilder(TrajectoryProblem& finished)
       : opt_(finished.formulation_), limits_(finished.limits_), p_(finished) {}
 
-  /// Builds the family of a clearance now (see add_clearance).
+  /// Builds the family of a clearance on `count` equal sub-intervals of [lo, hi] now (see
+  /// add_clearance), into the group of (kind, other, piece).
   void build_clearance(ConstraintKind kind, const Curve2d& q, double radius, int other, double lo,
-                       double hi) {
+                       double hi, int count, int piece) {
     const double r2 = radius * radius;
     auto build = [&](double a, double b) {
       const AffinePolynomial x = p_.px_.restrict(a, b), y = p_.py_.restrict(a, b);
@@ -204,8 +205,7 @@ class ProblemBuilder {
       d.add_constant(-opt_.backoff);  // the back-off in the scaled units (≈ the solver's)
       return Families{{kind, d}};
     };
-    for (const auto& [a, b] : pieces(lo, hi, opt_.clearance_pieces))
-      add_refined(build, a, b, other, radius);
+    for (const auto& [a, b] : pieces(lo, hi, count)) add_refined(build, a, b, other, radius, piece);
   }
 
   /// Lays out the control points: fixed start (c0, c1, c2); for a flight also the fixed end
@@ -281,7 +281,7 @@ class ProblemBuilder {
   /// until the fixed coefficients are non-negative. What remains negative is reported by add() as
   /// a start violation (e.g. a start state that really violates a constraint).
   template <class Build>
-  void add_refined(const Build& build, double a, double b, int other, double radius,
+  void add_refined(const Build& build, double a, double b, int other, double radius, int piece = -1,
                    int depth = 0) {
     constexpr int kMaxRefine = 5;
     Families fams = build(a, b);
@@ -290,12 +290,12 @@ class ProblemBuilder {
       for (const auto& kf : fams) negative = negative || fixed_negative(kf.second);
       if (negative) {
         const double mid = 0.5 * (a + b);
-        add_refined(build, a, mid, other, radius, depth + 1);
-        add_refined(build, mid, b, other, radius, depth + 1);
+        add_refined(build, a, mid, other, radius, piece, depth + 1);
+        add_refined(build, mid, b, other, radius, piece, depth + 1);
         return;
       }
     }
-    for (const auto& [kind, f] : fams) add(kind, f, other, radius);
+    for (const auto& [kind, f] : fams) add(kind, f, other, radius, piece);
   }
 
   bool fixed_negative(const QuadraticFamily& f) const {
@@ -478,31 +478,41 @@ class ProblemBuilder {
     return finish_clearances();
   }
 
-  /// The pending clearances: deferred when the start guess keeps `screening_margin` clear of
-  /// them (the same test as screen(), on the guess curve's own coefficients), built otherwise.
-  /// Then finalises and screens the rest.
+  /// The pending clearances, piece by piece (the `clearance_pieces` sub-intervals): a piece on
+  /// which the start guess keeps `screening_margin` clear (the test of screen(), on the guess
+  /// curve's own coefficients) is deferred as a group of its own, the others are built into one
+  /// group per clearance. A UAV that crosses the path is near it on a sub-interval or two, and
+  /// only those are in the solve. Then finalises and screens the rest.
   TrajectoryProblem finish_clearances() {
     const Curve2d guess = p_.trajectory(p_.initial_);
     for (const Pending& c : pending_) {
-      const double threshold = clearance_threshold(c.radius);
-      if (!std::isfinite(opt_.screening_margin) ||
-          !(p_.clearance_min_coefficient(guess, c.q, c.radius, c.lo, c.hi) >= threshold)) {
-        build_clearance(c.kind, c.q, c.radius, c.other, c.lo, c.hi);
+      if (!std::isfinite(opt_.screening_margin)) {
+        build_clearance(c.kind, c.q, c.radius, c.other, c.lo, c.hi, opt_.clearance_pieces, -1);
         continue;
       }
-      TrajectoryProblem::Group g;
-      g.screenable = true;
-      g.kind = c.kind;
-      g.other = c.other;
-      g.threshold = threshold;
-      g.enabled = false;
-      g.built = false;
-      g.family = QuadraticFamily(p_.nx_);
-      g.other_curve = c.q;
-      g.radius = c.radius;
-      g.lo = c.lo;
-      g.hi = c.hi;
-      p_.groups_.push_back(std::move(g));
+      const double threshold = clearance_threshold(c.radius);
+      const auto parts = equal_pieces(c.lo, c.hi, opt_.clearance_pieces);
+      for (size_t k = 0; k < parts.size(); ++k) {
+        const auto [a, b] = parts[k];
+        if (!(p_.clearance_min_coefficient(guess, c.q, c.radius, a, b, 1) >= threshold)) {
+          build_clearance(c.kind, c.q, c.radius, c.other, a, b, 1, -1);
+          continue;
+        }
+        TrajectoryProblem::Group g;
+        g.screenable = true;
+        g.kind = c.kind;
+        g.other = c.other;
+        g.piece = static_cast<int>(k);
+        g.threshold = threshold;
+        g.enabled = false;
+        g.built = false;
+        g.family = QuadraticFamily(p_.nx_);
+        g.other_curve = c.q;
+        g.radius = c.radius;
+        g.lo = a;
+        g.hi = b;
+        p_.groups_.push_back(std::move(g));
+      }
     }
     p_.finalise();
     return std::move(own_);
@@ -535,7 +545,8 @@ class ProblemBuilder {
     return {dx, dy, x.derivative(), y.derivative()};
   }
 
-  void add(ConstraintKind kind, const QuadraticFamily& f, int other = -1, double radius = 0.0) {
+  void add(ConstraintKind kind, const QuadraticFamily& f, int other = -1, double radius = 0.0,
+           int piece = -1) {
     // Keep only the coefficients that depend on x; report fixed ones that are already violated.
     std::vector<int> keep;
     Vector v0;  // values at x = 0: a constant coefficient's value
@@ -563,7 +574,8 @@ class ProblemBuilder {
     const bool screenable = clearance || speed;
     TrajectoryProblem::Group* g = nullptr;
     for (auto& h : p_.groups_)
-      if (h.screenable == screenable && (!screenable || (h.kind == kind && h.other == other)))
+      if (h.screenable == screenable &&
+          (!screenable || (h.kind == kind && h.other == other && h.piece == piece)))
         g = &h;
     if (g == nullptr) {
       p_.groups_.push_back({});
@@ -571,6 +583,7 @@ class ProblemBuilder {
       g->screenable = screenable;
       g->kind = kind;
       g->other = other;
+      g->piece = piece;
       g->family = QuadraticFamily(p_.nx_);
       // Screening thresholds on the scaled coefficients (convex hull, Property A.1).
       const double vmin = limits_.speed_min, vmax = limits_.speed_max;
@@ -823,7 +836,7 @@ int TrajectoryProblem::enable_violated(const Eigen::Ref<const Vector>& x) {
       violated = !(v.minCoeff() >= 0.0);
     } else {
       if (!p) p = trajectory(x);
-      violated = !(clearance_min_coefficient(*p, g.other_curve, g.radius, g.lo, g.hi) >= 0.0);
+      violated = !(clearance_min_coefficient(*p, g.other_curve, g.radius, g.lo, g.hi, 1) >= 0.0);
       if (violated) build_deferred(g);
     }
     if (violated) {
@@ -846,11 +859,12 @@ void TrajectoryProblem::enable_all() {
 }
 
 double TrajectoryProblem::clearance_min_coefficient(const Curve2d& p, const Curve2d& q,
-                                                    double radius, double lo, double hi) const {
+                                                    double radius, double lo, double hi,
+                                                    int count) const {
   // The coefficients of the family on the same pieces (the refinement only splits pieces whose
   // fixed coefficients are negative, and then this minimum is negative too).
   double lowest = std::numeric_limits<double>::infinity();
-  for (const auto& [a, b] : equal_pieces(lo, hi, formulation_.clearance_pieces)) {
+  for (const auto& [a, b] : equal_pieces(lo, hi, count)) {
     const auto d = bz::difference(p.restrict(a, b), q.restrict(a, b));
     if (!d) return -std::numeric_limits<double>::infinity();
     const bz::Curve1d s = bz::squared_norm(*d);
@@ -861,11 +875,11 @@ double TrajectoryProblem::clearance_min_coefficient(const Curve2d& p, const Curv
 }
 
 void TrajectoryProblem::build_deferred(Group& g) {
-  // The builder finds this group by its kind and other UAV and appends to it (groups_ does not
-  // grow, so the reference stays valid).
+  // The builder finds this group by its kind, other UAV and piece and appends to it (groups_ does
+  // not grow, so the reference stays valid).
   g.built = true;
   ProblemBuilder b(*this);
-  b.build_clearance(g.kind, g.other_curve, g.radius, g.other, g.lo, g.hi);
+  b.build_clearance(g.kind, g.other_curve, g.radius, g.other, g.lo, g.hi, 1, g.piece);
   g.family.prepare();
 }
 

@@ -43,6 +43,7 @@ constexpr double kThetaMinFactor = 1e-4;
 constexpr int kMaxRecoveries = 4;           // line-search failures retried with more regularisation
 constexpr double kInfeasStationary = 1e-6;  // relative stationarity of the infeasibility
 constexpr int kInfeasStallIterations = 4;
+constexpr double kStallDecrease = 0.1;  // Options::stall_iterations: the decrease looked for
 
 using Clock = std::chrono::steady_clock;
 
@@ -74,7 +75,7 @@ struct DenseInteriorPoint::Workspace {
   using MMap = Eigen::Map<Matrix>;
   std::unique_ptr<double[]> pool;  // uninitialised: see resize()
   size_t pool_size = 0;
-  VMap c{nullptr, 0}, c_trial{nullptr, 0}, wc{nullptr, 0};  // m
+  VMap c{nullptr, 0}, c_trial{nullptr, 0}, wc{nullptr, 0}, root_sigma{nullptr, 0};  // m
   MMap jt{nullptr, 0, 0}, jt_scaled{nullptr, 0, 0};  // n × m: transposed Jacobian, column i = ∇c_i
   VMap g{nullptr, 0}, s{nullptr, 0}, z{nullptr, 0}, ds{nullptr, 0}, ds2{nullptr, 0}, dz{nullptr, 0},
       r_p{nullptr, 0}, rp2{nullptr, 0}, sigma{nullptr, 0}, s_trial{nullptr, 0}, viol{nullptr, 0},
@@ -109,7 +110,7 @@ struct DenseInteriorPoint::Workspace {
     bound_index.setZero(nb);
     bound_sign.setZero(nb);
     bound_value.setZero(nb);
-    const size_t need = static_cast<size_t>(3 * m + 2 * m * n + 12 * mt);
+    const size_t need = static_cast<size_t>(4 * m + 2 * m * n + 12 * mt);
     if (pool_size < need) {
       // Grows at least 4× (and to 32 Ki doubles at first) so that a planner's first few problems
       // do not each pay for a larger allocation and its first-touch page faults.
@@ -127,7 +128,7 @@ struct DenseInteriorPoint::Workspace {
       new (&v) VMap(at, size);
       at += size;
     };
-    for (VMap* v : {&c, &c_trial, &wc}) take(*v, m);
+    for (VMap* v : {&c, &c_trial, &wc, &root_sigma}) take(*v, m);
     for (MMap* a : {&jt, &jt_scaled}) {
       new (a) MMap(at, n, m);
       at += static_cast<size_t>(m) * n;
@@ -335,6 +336,9 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     w.filter.reserve(static_cast<size_t>(opt.max_iterations) + 2);
   Status status = Status::kMaxIterations;
   double kkt0 = kInfinity;
+  double stall_ref = kInfinity;  // stall_iterations: the violation last improved on by 10 %
+  int stall_at = 0;              // and the iteration it was reached
+  int first_feasible = -1;       // the first iteration within constraint_tolerance
 
   auto kkt_error = [&](double mu_e) {
     // W&B Eq. 5 with r_d, r_p and complementarity.
@@ -362,6 +366,8 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     w.r_p.tail(nb).setZero();  // bound slacks are the bound rows themselves
     kkt0 = kkt_error(0.0);
     result.max_violation = violation_at(w.g, w.h);
+    if (first_feasible < 0 && result.max_violation <= opt.constraint_tolerance)
+      first_feasible = result.iterations;
     if (kkt0 <= opt.tolerance && result.max_violation <= opt.constraint_tolerance) {
       status = Status::kConverged;
       break;
@@ -394,6 +400,28 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
       infeasible_stall = 0;
     }
 
+    // Stall: still infeasible, and the violation has not fallen by kStallDecrease in the last
+    // stall_iterations iterations.
+    if (opt.stall_iterations > 0 && result.max_violation > opt.constraint_tolerance) {
+      if (result.max_violation < (1.0 - kStallDecrease) * stall_ref) {
+        stall_ref = result.max_violation;
+        stall_at = result.iterations;
+      } else if (result.iterations - stall_at >= opt.stall_iterations) {
+        status = Status::kMaxIterations;  // a limit, not a proof of local infeasibility
+        set_message(result,
+                    "no progress towards feasibility: the max violation %.3g has not fallen by "
+                    "10 %% in %g iterations",
+                    result.max_violation, static_cast<double>(opt.stall_iterations));
+        break;
+      }
+    }
+    if (opt.max_infeasible_iterations > 0 && first_feasible < 0 &&
+        result.iterations >= opt.max_infeasible_iterations) {
+      status = Status::kMaxIterations;
+      set_message(result, "not feasible after %g iterations (max violation %.3g)",
+                  static_cast<double>(opt.max_infeasible_iterations), result.max_violation);
+      break;
+    }
     if (result.iterations >= opt.max_iterations) {
       status = Status::kMaxIterations;
       break;
@@ -440,7 +468,9 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     w.sigma = w.z.cwiseQuotient(w.s);
     w.kkt.triangularView<Eigen::Lower>() = w.hess;
     if (m > 0) {
-      w.jt_scaled = w.jt * w.sigma.head(m).cwiseSqrt().asDiagonal();
+      // √Σ once per row (an expression inside the product would take it once per entry).
+      w.root_sigma = w.sigma.head(m).cwiseSqrt();
+      w.jt_scaled = w.jt * w.root_sigma.asDiagonal();
       w.kkt.selfadjointView<Eigen::Lower>().rankUpdate(w.jt_scaled);
     }
     for (int k = 0; k < nb; ++k) {
@@ -792,8 +822,9 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
                   result.max_violation);
       break;
     case Status::kMaxIterations:
-      set_message(result, "iteration limit %g reached (scaled KKT error %.3g)",
-                  static_cast<double>(opt.max_iterations), kkt0);
+      if (result.message.empty())
+        set_message(result, "iteration limit %g reached (scaled KKT error %.3g)",
+                    static_cast<double>(opt.max_iterations), kkt0);
       break;
     case Status::kTimeLimit:
       set_message(result, "time limit %g s reached (scaled KKT error %.3g)", opt.time_limit, kkt0);

@@ -59,6 +59,11 @@ std::optional<std::string> Options::validate() const {
     return out_of_range("mu_warm", mu_warm, "finite and > 0");
   if (!(slack_push > 0.0 && slack_push < 0.5))
     return out_of_range("slack_push", slack_push, "in (0, 0.5)");
+  if (max_infeasible_iterations < 0)
+    return out_of_range("max_infeasible_iterations", static_cast<double>(max_infeasible_iterations),
+                        ">= 0 (0: no limit)");
+  if (stall_iterations < 0)
+    return out_of_range("stall_iterations", static_cast<double>(stall_iterations), ">= 0 (0: off)");
   if (barrier != Barrier::kMonotone && barrier != Barrier::kAdaptive &&
       barrier != Barrier::kPredictorCorrector)
     return out_of_range("barrier", static_cast<double>(barrier),

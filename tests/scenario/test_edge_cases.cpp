@@ -128,11 +128,12 @@ TEST(EdgeCases, ANarrowCameraAndAShortMissionStayCertified) {
 }
 
 TEST(EdgeCases, AnUnavoidableNoFlyEntryIsFlownWithinTheLimitsAndReported) {
-  // UAV 0 starts 8 m from the target heading straight at it at 3 m/s: with a 5 m turn radius it
+  // UAV 0 starts 7 m from the target heading straight at it at 3 m/s: with a 5 m turn radius it
   // cannot keep R_T = 5 m. Nothing can be certified; the piece flown keeps the UAV's own speed
-  // and turn-rate limits, is reported as no_safe_plan, and the mission goes on.
+  // and turn-rate limits, is reported as no_safe_plan, and the mission goes on. (From 8 m the
+  // planner finds a certified way round at its first replan, 1 s in, before the entry.)
   vm::Scenario s = vm::paper_scenario(2);
-  s.target.initial.position = s.uavs[0].position + Eigen::Vector2d(8.0, 0.0);
+  s.target.initial.position = s.uavs[0].position + Eigen::Vector2d(7.0, 0.0);
   ASSERT_TRUE(why(s).empty()) << why(s);
   const vm::MissionResult r = vm::run_mission(s);
   ASSERT_TRUE(finite(r));

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "vigil/planner/planner.hpp"
+#include "vigil/solver/nlopt_slsqp.hpp"
 
 namespace vp = vigil::problems;
 namespace vb = vigil::bernstein;
@@ -131,6 +132,47 @@ TEST(Planner, ImpossibleFlightEndsInACertifiedFallbackOrNothingFlyable) {
   const auto keep = planner.plan_flight(f, std::nullopt, r.trajectory);
   EXPECT_EQ(keep.status, vl::PlanStatus::kFallbackPrevious) << keep.message;
   EXPECT_TRUE(keep.certificate.holds);
+}
+
+TEST(Planner, TheBackupBackEndRunsOnceAfterEveryAttemptOfTheMainOne) {
+  // Every solver run of the requested piece fails (fault injection): the main back end runs from
+  // each of its max_attempts starts, then the backup back end (when built) once from the first
+  // start, then the fallback chain's safe piece.
+  for (const bool flight : {true, false}) {
+    vl::Planner planner;
+    planner.inject_failure(vigil::solver::Status::kNumericalFailure);
+    const vb::Curve2d target = target_line({25, 25}, 3.0, 0.0);
+    vl::PlanResult r;
+    if (flight) {
+      r = planner.plan_flight(flight_from({0.0, 25.0}, 40.0, target, 2.0));
+    } else {
+      vp::MonitoringSpec m;
+      m.start = vp::UavState::from_heading(0.0, Eigen::Vector2d(-50.0, 25.0), 0.0, 3.0, 0.0);
+      m.tf = 10.0;
+      m.target = target;
+      r = planner.plan_monitoring(m);
+    }
+    SCOPED_TRACE(flight ? "flight" : "monitoring");
+    EXPECT_NE(r.status, vl::PlanStatus::kSuccess) << r.message;
+    std::vector<vl::SolveRecord> requested;
+    for (const auto& s : r.solves)
+      if (!s.fallback) requested.push_back(s);
+    const bool backup = vigil::solver::NloptSlsqp::available();
+    ASSERT_EQ(static_cast<int>(requested.size()),
+              planner.options().max_attempts + (backup ? 1 : 0));
+    for (int k = 0; k < planner.options().max_attempts; ++k) {
+      EXPECT_EQ(requested[k].backend, vl::Backend::kDenseInteriorPoint) << k;
+      EXPECT_EQ(requested[k].attempt, k);
+      EXPECT_FALSE(requested[k].certified);
+    }
+    if (backup) {
+      EXPECT_EQ(requested.back().backend, vl::Backend::kNloptSlsqp);
+      EXPECT_EQ(requested.back().attempt, 0);
+    }
+    // The fallbacks come after all of them.
+    ASSERT_FALSE(r.solves.empty());
+    EXPECT_TRUE(r.solves.back().fallback);
+  }
 }
 
 TEST(Planner, AStartInsideTheNoFlyZoneIsReportedAsTheBlockingConstraint) {

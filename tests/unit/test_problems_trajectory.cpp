@@ -3,13 +3,16 @@
 // piece, and every derivative matches finite differences.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 
 #include "vigil/bernstein/curve.hpp"
+#include "vigil/problems/certificate.hpp"
 #include "vigil/problems/dubins.hpp"
 #include "vigil/problems/trajectory_problem.hpp"
+#include "vigil/solver/dense_interior_point.hpp"
 
 namespace vp = vigil::problems;
 namespace vb = vigil::bernstein;
@@ -362,6 +365,80 @@ TEST(ProblemsTrajectory, GradedEndsAddSubIntervalsWhoseCoefficientsStillBoundThe
     }
   }
   EXPECT_GT(rows[1], rows[0]);
+}
+
+TEST(ProblemsTrajectory, AClearanceIsScreenedPieceByPiece) {
+  // Another UAV passes the start guess head-on, 5 m to its side, at t = 4 s (on the first of the
+  // clearance's four sub-intervals), at 10 m/s: near the guess there only. Only that
+  // sub-interval's separation rows are in the problem; they are exactly rows of the unscreened
+  // problem; a path that meets the other UAV later brings a later sub-interval back; and the
+  // solved flight keeps D_s from the other UAV for every t (its certificate).
+  vp::FlightSpec f = paper_flight(0, 0.3);
+  const vb::Curve2d guess =
+      vp::make_flight_problem(f).trajectory(vp::make_flight_problem(f).initial_guess());
+  const Eigen::Vector2d p4 = guess(4.0), u = guess.derivative_at(4.0, 1).normalized();
+  const Eigen::Vector2d n(-u.y(), u.x());
+  vb::Curve2d::ControlPoints c(2, 2);
+  c.col(0) = p4 + 5.0 * n + 40.0 * u;                 // t = 0
+  c.col(1) = p4 + 5.0 * n - 10.0 * (f.tf - 4.0) * u;  // t = tf
+  f.others.push_back({4, vb::Curve2d(c, 0.0, f.tf)});
+  vp::FormulationOptions all;
+  all.screening_margin = std::numeric_limits<double>::infinity();
+  vp::TrajectoryProblem screened = vp::make_flight_problem(f);
+  vp::TrajectoryProblem full = vp::make_flight_problem(f, all);
+  auto separation_rows = [](const vp::TrajectoryProblem& p) {
+    std::vector<std::pair<int, int>> rows;  // (first, count)
+    for (const auto& b : p.blocks())
+      if (b.kind == vp::ConstraintKind::kSeparation) rows.push_back({b.first, b.count});
+    return rows;
+  };
+  int n_screened = 0, n_full = 0;
+  for (const auto& [first, count] : separation_rows(screened)) n_screened += count;
+  for (const auto& [first, count] : separation_rows(full)) n_full += count;
+  EXPECT_GT(n_screened, 0);
+  EXPECT_LE(n_screened, n_full / 2) << "screened " << n_screened << " of " << n_full;
+  EXPECT_GE(screened.screened_out(), 1);
+  // Each screened-in row is a row of the unscreened problem: equal values at a random point.
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> g(0.0, 5.0);
+  vp::Vector x = screened.initial_guess();
+  for (int k = 0; k < x.size(); ++k) x[k] += g(rng);
+  vp::Vector cs(screened.num_constraints()), cf(full.num_constraints());
+  screened.constraints(x, cs);
+  full.constraints(x, cf);
+  std::vector<double> full_values;
+  for (const auto& [first, count] : separation_rows(full))
+    for (int k = 0; k < count; ++k) full_values.push_back(cf[first + k]);
+  for (const auto& [first, count] : separation_rows(screened))
+    for (int k = 0; k < count; ++k)
+      EXPECT_NE(std::find(full_values.begin(), full_values.end(), cs[first + k]), full_values.end())
+          << "row " << first + k;
+  // A path that sits on the other UAV's position at 60-80 % of the flight violates a deferred
+  // sub-interval: it is built and enabled.
+  Eigen::VectorXd times(20);
+  Eigen::Matrix2Xd points(2, 20);
+  for (int i = 0; i < 20; ++i) {
+    times[i] = f.tf * (0.6 + 0.2 * i / 19.0);
+    points.col(i) = f.others[0].trajectory(times[i]);
+  }
+  vp::TrajectoryProblem later = vp::make_flight_problem(f);
+  const vp::Vector through = later.decision_fitting(times, points);
+  EXPECT_GE(later.enable_violated(through), 1);
+  int n_later = 0;
+  for (const auto& [first, count] : separation_rows(later)) n_later += count;
+  EXPECT_GT(n_later, n_screened);
+  // Solved (solve() re-enables whatever the solution violates) and certified.
+  vigil::solver::DenseInteriorPoint solver;
+  vigil::solver::Result r;
+  vp::solve(solver, screened, screened.initial_guess(), nullptr, r);
+  ASSERT_TRUE(r.converged()) << r.brief_report();
+  vp::CertificateSpec cspec;
+  cspec.limits = f.limits;
+  cspec.target = f.target;
+  cspec.no_fly_radius = f.no_fly_radius;
+  cspec.others = f.others;
+  const vp::Certificate cert = vp::certify(screened.trajectory(r.x), cspec);
+  EXPECT_TRUE(cert.holds) << cert.failures();
 }
 
 TEST(ProblemsTrajectory, ScreenedGroupsAreEnabledWhenTheSolutionNeedsThem) {

@@ -184,6 +184,64 @@ TEST(SolverOptions, ValidationNamesFieldValueAndRange) {
   ASSERT_TRUE(o.validate().has_value());
 }
 
+TEST(SolverOptions, TheEarlyExitLimitsAreValidated) {
+  Options o;
+  o.max_infeasible_iterations = -1;
+  ASSERT_TRUE(o.validate().has_value());
+  EXPECT_NE(o.validate()->find("max_infeasible_iterations = -1"), std::string::npos)
+      << *o.validate();
+  EXPECT_NE(o.validate()->find(">= 0"), std::string::npos) << *o.validate();
+  o = Options{};
+  o.stall_iterations = -2;
+  ASSERT_TRUE(o.validate().has_value());
+  EXPECT_NE(o.validate()->find("stall_iterations = -2"), std::string::npos) << *o.validate();
+}
+
+TEST(SolverInteriorPoint, AnInfeasibleSolveGivesUpAfterMaxInfeasibleIterations) {
+  // Two disjoint discs: never feasible. With the limit, the solve ends after exactly that many
+  // iterations, with its own status and message; without it, it runs on.
+  auto pb = disjoint_discs();
+  Options o;
+  o.max_infeasible_iterations = 3;
+  DenseInteriorPoint limited(o);
+  const Result r = limited.solve(*pb, vec({5.0, -2.0}));
+  EXPECT_EQ(r.status, Status::kMaxIterations) << r.brief_report();
+  EXPECT_EQ(r.iterations, 3);
+  EXPECT_NE(r.message.find("not feasible after 3 iterations"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.x.allFinite());
+  DenseInteriorPoint unlimited;
+  EXPECT_GT(unlimited.solve(*pb, vec({5.0, -2.0})).iterations, 3);
+  // Problems that become feasible within the limit are not affected: every known problem
+  // (several start infeasible) converges to the same optimum with the planner's limit of 20.
+  o.max_infeasible_iterations = 20;
+  DenseInteriorPoint planner_like(o);
+  DenseInteriorPoint plain;
+  for (KnownProblem& kp : known_problems()) {
+    const Result a = planner_like.solve(*kp.problem, kp.x0), b = plain.solve(*kp.problem, kp.x0);
+    SCOPED_TRACE(kp.name + ": " + a.brief_report());
+    EXPECT_EQ(a.status, Status::kConverged);
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ(a.objective, b.objective);
+  }
+}
+
+TEST(SolverInteriorPoint, AStalledInfeasibleSolveEnds) {
+  // Two disjoint discs from their midpoint: the violation cannot fall. With stall_iterations = 2
+  // the solve ends (an iteration limit) after 2 iterations without a 10 % decrease, before the
+  // stationarity test would declare local infeasibility (4 iterations).
+  auto pb = disjoint_discs();
+  Options o;
+  o.stall_iterations = 2;
+  DenseInteriorPoint solver(o);
+  const Result r = solver.solve(*pb, vec({1.5, 0.0}));
+  EXPECT_EQ(r.status, Status::kMaxIterations) << r.brief_report();
+  EXPECT_NE(r.message.find("no progress towards feasibility"), std::string::npos) << r.message;
+  DenseInteriorPoint plain;
+  EXPECT_EQ(plain.solve(*pb, vec({1.5, 0.0})).status, Status::kLocallyInfeasible);
+  EXPECT_LE(r.iterations, 3);
+  EXPECT_GT(max_violation(*pb, r.x), 0.1);
+}
+
 TEST(SolverInteriorPoint, WarmStartReducesIterations) {
   std::mt19937_64 rng(4242);
   DenseInteriorPoint solver;

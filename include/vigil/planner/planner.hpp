@@ -6,13 +6,15 @@
 ///
 /// Retry and fallback chain, in order (each candidate is certified; the first that holds wins):
 ///  1. the problem as specified, from the warm start if one is given, else from the problem's own
-///     initial guess — with the main back end, then with the backup back end;
+///     initial guess, then from its alternative (time-warped) guesses — with the main back end;
 ///  2. flights: the entry angle rotated by ±k·retry_angle_step (k = 1, 2, …) — the paper draws α
-///     at random, so a neighbouring angle is as good a hand-off; monitoring: a cold start when
-///     the first attempt was warm, then the initial guess with the speed regulariser raised;
-///  3. `previous`: the plan the UAV is already flying on this interval (re-certified against the
+///     at random, so a neighbouring angle is as good a hand-off; monitoring: the initial guess
+///     with the speed regulariser raised (steps 1–2: max_attempts starts in all);
+///  3. the backup back end, once, from the first start of step 1 (after the main back end's
+///     attempts, so that its cost — SLSQP takes 5–40 ms — is paid only when they all failed);
+///  4. `previous`: the plan the UAV is already flying on this interval (re-certified against the
 ///     current broadcasts and prediction) — status kFallbackPrevious;
-///  4. a safe piece: same start state and interval, no end condition and no camera constraint,
+///  5. a safe piece: same start state and interval, no end condition and no camera constraint,
 ///     cost = acceleration energy + speed regulariser, with every safety constraint — status
 ///     kFallbackSafe.
 /// If nothing certifies, the result is kNoSafePlan and carries the least-bad candidate only for
@@ -38,7 +40,8 @@ enum class Backend {
 const char* to_string(Backend b);
 
 /// The solver options a planner starts from: solver::Options with the scaled KKT tolerance at
-/// kPlannerSolverTolerance instead of the solver's general-purpose 1e-8.
+/// kPlannerSolverTolerance instead of the solver's general-purpose 1e-8, and the early exits of
+/// kPlannerMaxInfeasibleIterations and kPlannerStallIterations.
 ///
 /// A plan is accepted on its certificate, which is exact and independent of the solver's
 /// tolerances (the constraint tolerance, 1e-7 absolute, is kept); the KKT tolerance only decides
@@ -49,6 +52,17 @@ const char* to_string(Backend b);
 /// missions' iterations fell by 17–19 % with the same coverage, view fraction and line-of-sight
 /// error to 1e-4 rad (docs/formulation.md, "Solver tolerance").
 inline constexpr double kPlannerSolverTolerance = 1e-5;
+/// The planner has other starts and entry angles to try, so a solve that is still infeasible
+/// after kPlannerMaxInfeasibleIterations iterations, or whose violation has not fallen by 10 % in
+/// kPlannerStallIterations, gives up (solver::Options::max_infeasible_iterations,
+/// stall_iterations) instead of spending the 80–170 iterations of tiny steps that such a start
+/// used to take before it was declared locally infeasible (or, rarely, converged). Of the random
+/// set's converged solves 99.1 % are feasible within 20 iterations. On its 1000 flights
+/// (bench/bench_planner.cpp): single-solve p99 6.2 → 2.8 ms at the same certified rate (98.3 %),
+/// planner p99 10.2 → 3.9 ms, still 100 % certified (docs/formulation.md, "Giving up early").
+inline constexpr int kPlannerMaxInfeasibleIterations = 20;
+inline constexpr int kPlannerStallIterations = 12;
+/// solver::Options with the tolerance and the two limits above.
 solver::Options planner_solver_options();
 
 struct PlannerOptions {
@@ -56,12 +70,12 @@ struct PlannerOptions {
   /// Default planner_solver_options().
   solver::Options solver = planner_solver_options();
   Backend backend = Backend::kDenseInteriorPoint;
-  /// A second back end tried from the same start whenever the first one's result does not
-  /// certify (before the entry angle is changed); nullopt for none. Default: SLSQP, when built.
+  /// A second back end, tried once from the first start when no attempt of the main back end
+  /// certifies (step 3 of the chain); nullopt for none. Default: SLSQP, when built.
   std::optional<Backend> backup_backend = Backend::kNloptSlsqp;
-  /// Start points per plan, retries included, before the fallbacks (≥ 1; each may run the main
-  /// and the backup back end). Flights: the requested entry angle from the Dubins start guess and
-  /// its two time-warped variants, then rotated entry angles. Default 7.
+  /// Start points per plan for the main back end, retries included (≥ 1). Flights: the requested
+  /// entry angle from the warm start (if any), the Dubins start guess and its two time-warped
+  /// variants, then rotated entry angles. Default 7.
   int max_attempts = 7;
   /// Rotation of the entry angle between flight retries, rad (> 0). Default π/8.
   double retry_angle_step = 0.39269908169872414;

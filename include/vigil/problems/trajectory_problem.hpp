@@ -66,8 +66,9 @@ struct FormulationOptions {
   /// a solution accurate to the solver's constraint tolerance still certifies. Default 1e-6.
   double backoff = 1e-6;
   /// Constraint screening, m (≥ 0; infinity disables all screening): a no-fly zone or another
-  /// UAV whose coefficient bound puts the start guess more than this far beyond its radius is
-  /// left out of the solve, and so is a speed bound the start guess keeps clear of (speed
+  /// UAV whose coefficient bound puts the start guess more than this far beyond its radius on one
+  /// of the `clearance_pieces` sub-intervals is left out of the solve on that sub-interval, and so
+  /// is a speed bound the start guess keeps clear of (speed
   /// ≥ 1.5 v_min, ≤ 0.8 v_max). solve() re-enables any such group the solution violates and
   /// solves again, so the result satisfies every constraint either way; screening only saves the
   /// work of constraints that stay inactive. Default 15 m.
@@ -243,6 +244,9 @@ class TrajectoryProblem final : public solver::Problem {
     bool screenable = false;  // a clearance (no-fly zone, one other UAV) or a speed bound
     ConstraintKind kind = ConstraintKind::kSpeedMin;
     int other = -1;
+    // A clearance piece deferred on its own: the index of its sub-interval [lo, hi] among the
+    // clearance's `clearance_pieces`; −1 for the group of a clearance's pieces built at once.
+    int piece = -1;
     double threshold = 0.0;  // screened out when every coefficient at the guess is ≥ this
     bool enabled = true;
     QuadraticFamily family;
@@ -253,10 +257,11 @@ class TrajectoryProblem final : public solver::Problem {
     Curve2d other_curve;
     double radius = 0.0, lo = 0.0, hi = 0.0;
   };
-  /// The smallest scaled coefficient of the clearance ‖p − q‖ ≥ r on [lo, hi] for the curve p:
-  /// what the clearance family's coefficients would be at p's decision vector.
+  /// The smallest scaled coefficient of the clearance ‖p − q‖ ≥ r on `count` equal
+  /// sub-intervals of [lo, hi] for the curve p: what the clearance family's coefficients would
+  /// be at p's decision vector.
   double clearance_min_coefficient(const Curve2d& p, const Curve2d& q, double radius, double lo,
-                                   double hi) const;
+                                   double hi, int count) const;
   void build_deferred(Group& g);
 
   struct SquaredTerm {

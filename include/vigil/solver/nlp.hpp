@@ -170,6 +170,16 @@ struct Options {
   /// Minimum initial slack relative to max(1, |c_i(x0)|) for a cold start, in (0, 0.5). Ipopt's
   /// bound_push. Default 1e-2.
   double slack_push = 1e-2;
+  /// Iterations allowed before the first iterate whose max violation is within
+  /// constraint_tolerance (≥ 0; 0: no limit, the default). A solve still infeasible after this
+  /// many ends with kMaxIterations ("not feasible after N iterations"). For callers that have
+  /// other starts to try: from a start in the wrong homotopy class (a path through another UAV
+  /// near a fixed end) the method can spend 100+ iterations of tiny steps before it gives up.
+  int max_infeasible_iterations = 0;
+  /// A solve whose iterate violates the constraints and whose max violation has not fallen by
+  /// 10 % in this many iterations ends with kMaxIterations ("no progress towards feasibility";
+  /// ≥ 0; 0: off, the default).
+  int stall_iterations = 0;
 
   /// Empty when valid, otherwise a message naming the field, its value and the allowed range.
   std::optional<std::string> validate() const;
