@@ -58,8 +58,9 @@ inline constexpr double kPlannerSolverTolerance = 1e-5;
 /// stall_iterations) instead of spending the 80–170 iterations of tiny steps that such a start
 /// used to take before it was declared locally infeasible (or, rarely, converged). Of the random
 /// set's converged solves 99.1 % are feasible within 20 iterations. On its 1000 flights
-/// (bench/bench_planner.cpp): single-solve p99 6.2 → 2.8 ms at the same certified rate (98.3 %),
-/// planner p99 10.2 → 3.9 ms, still 100 % certified (docs/formulation.md, "Giving up early").
+/// (bench/bench_planner.cpp): single-solve p99 6.2 → 2.8 ms with 98.3 % instead of 98.6 %
+/// certified, planner p99 10.2 → 3.9 ms, still 100 % certified (docs/formulation.md, "Giving up
+/// early").
 inline constexpr int kPlannerMaxInfeasibleIterations = 20;
 inline constexpr int kPlannerStallIterations = 12;
 /// solver::Options with the tolerance and the two limits above.
