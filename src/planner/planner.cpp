@@ -488,6 +488,12 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
     for (int j = 1; static_cast<int>(order.size()) < options_.max_attempts; ++j)
       order.push_back({j, 0});
     order.resize(std::min<size_t>(order.size(), static_cast<size_t>(options_.max_attempts)));
+    // Start `variant` of `problem` (see above).
+    auto start_of = [&warm_start](TrajectoryProblem& problem, int variant) -> Eigen::VectorXd {
+      return variant < 0    ? problem.decision_from(*warm_start)
+             : variant == 0 ? problem.initial_guess()
+                            : problem.alternative_guesses()[variant - 1];
+    };
     std::optional<TrajectoryProblem> rotated;
     int rotated_index = 0;
     for (size_t attempt = 0; attempt < order.size(); ++attempt) {
@@ -502,9 +508,7 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
       }
       TrajectoryProblem& problem = j == 0 ? requested : *rotated;
       if (!problem.start_violations().empty()) continue;  // this angle's fixed end violates
-      const Eigen::VectorXd x0 = variant < 0    ? problem.decision_from(*warm_start)
-                                 : variant == 0 ? problem.initial_guess()
-                                                : problem.alternative_guesses()[variant - 1];
+      const Eigen::VectorXd x0 = start_of(problem, variant);
       Impl::Candidate c = impl_->run_with(*impl_->main, impl_->main_kind, problem, x0, cspec,
                                           static_cast<int>(attempt), false, alpha, out);
       if (c.acceptable()) {
@@ -517,8 +521,7 @@ PlanResult Planner::plan_flight(const FlightSpec& spec, const std::optional<Curv
       Impl::consider(best, std::move(c));
     }
     if (impl_->backup) {
-      const Eigen::VectorXd x0 =
-          warm ? requested.decision_from(*warm_start) : requested.initial_guess();
+      const Eigen::VectorXd x0 = start_of(requested, order.front().second);
       if (auto c = impl_->try_backup(requested, x0, cspec, spec.entry_angle, best, out)) {
         Impl::succeed(std::move(*c), impl_->backup_message(), out);
         out.wall_time = seconds_since(t_start);

@@ -187,10 +187,10 @@ class ProblemBuilder {
   explicit ProblemBuilder(TrajectoryProblem& finished)
       : opt_(finished.formulation_), limits_(finished.limits_), p_(finished) {}
 
-  /// Builds the family of a clearance on `count` equal sub-intervals of [lo, hi] now (see
+  /// Builds the family of a clearance on one of its sub-intervals, [lo, hi], now (see
   /// add_clearance), into the group of (kind, other, piece).
   void build_clearance(ConstraintKind kind, const Curve2d& q, double radius, int other, double lo,
-                       double hi, int count, int piece) {
+                       double hi, int piece) {
     const double r2 = radius * radius;
     auto build = [&](double a, double b) {
       const AffinePolynomial x = p_.px_.restrict(a, b), y = p_.py_.restrict(a, b);
@@ -205,7 +205,7 @@ class ProblemBuilder {
       d.add_constant(-opt_.backoff);  // the back-off in the scaled units (≈ the solver's)
       return Families{{kind, d}};
     };
-    for (const auto& [a, b] : pieces(lo, hi, count)) add_refined(build, a, b, other, radius, piece);
+    add_refined(build, lo, hi, other, radius, piece);
   }
 
   /// Lays out the control points: fixed start (c0, c1, c2); for a flight also the fixed end
@@ -485,17 +485,15 @@ class ProblemBuilder {
   /// only those are in the solve. Then finalises and screens the rest.
   TrajectoryProblem finish_clearances() {
     const Curve2d guess = p_.trajectory(p_.initial_);
+    const bool screening = std::isfinite(opt_.screening_margin);
     for (const Pending& c : pending_) {
-      if (!std::isfinite(opt_.screening_margin)) {
-        build_clearance(c.kind, c.q, c.radius, c.other, c.lo, c.hi, opt_.clearance_pieces, -1);
-        continue;
-      }
       const double threshold = clearance_threshold(c.radius);
       const auto parts = equal_pieces(c.lo, c.hi, opt_.clearance_pieces);
       for (size_t k = 0; k < parts.size(); ++k) {
         const auto [a, b] = parts[k];
-        if (!(p_.clearance_min_coefficient(guess, c.q, c.radius, a, b, 1) >= threshold)) {
-          build_clearance(c.kind, c.q, c.radius, c.other, a, b, 1, -1);
+        if (!screening ||
+            !(p_.clearance_min_coefficient(guess, c.q, c.radius, a, b) >= threshold)) {
+          build_clearance(c.kind, c.q, c.radius, c.other, a, b, -1);
           continue;
         }
         TrajectoryProblem::Group g;
@@ -528,9 +526,9 @@ class ProblemBuilder {
   double duration() const { return p_.tf_ - p_.t0_; }
 
  private:
-  /// `count` equal sub-intervals of [a, b] (default: FormulationOptions::pieces).
-  std::vector<std::pair<double, double>> pieces(double a, double b, int count = 0) const {
-    return equal_pieces(a, b, count <= 0 ? opt_.pieces : count);
+  /// FormulationOptions::pieces equal sub-intervals of [a, b].
+  std::vector<std::pair<double, double>> pieces(double a, double b) const {
+    return equal_pieces(a, b, opt_.pieces);
   }
 
   /// d = E − p and ṗ on [a, b], all four at the degree of d·ṗ's factors' common form.
@@ -836,7 +834,7 @@ int TrajectoryProblem::enable_violated(const Eigen::Ref<const Vector>& x) {
       violated = !(v.minCoeff() >= 0.0);
     } else {
       if (!p) p = trajectory(x);
-      violated = !(clearance_min_coefficient(*p, g.other_curve, g.radius, g.lo, g.hi, 1) >= 0.0);
+      violated = !(clearance_min_coefficient(*p, g.other_curve, g.radius, g.lo, g.hi) >= 0.0);
       if (violated) build_deferred(g);
     }
     if (violated) {
@@ -859,17 +857,12 @@ void TrajectoryProblem::enable_all() {
 }
 
 double TrajectoryProblem::clearance_min_coefficient(const Curve2d& p, const Curve2d& q,
-                                                    double radius, double lo, double hi,
-                                                    int count) const {
-  // The coefficients of the family on the same pieces (the refinement only splits pieces whose
-  // fixed coefficients are negative, and then this minimum is negative too).
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const auto& [a, b] : equal_pieces(lo, hi, count)) {
-    const auto d = bz::difference(p.restrict(a, b), q.restrict(a, b));
-    if (!d) return -std::numeric_limits<double>::infinity();
-    const bz::Curve1d s = bz::squared_norm(*d);
-    lowest = std::min(lowest, s.control_points().minCoeff());
-  }
+                                                    double radius, double lo, double hi) const {
+  // The coefficients of the family on the same sub-interval (the refinement only splits it when
+  // its fixed coefficients are negative, and then this minimum is negative too).
+  const auto d = bz::difference(p.restrict(lo, hi), q.restrict(lo, hi));
+  if (!d) return -std::numeric_limits<double>::infinity();
+  const double lowest = bz::squared_norm(*d).control_points().minCoeff();
   return (lowest - radius * radius) * ProblemBuilder::clearance_scale(radius) -
          formulation_.backoff;
 }
@@ -879,7 +872,7 @@ void TrajectoryProblem::build_deferred(Group& g) {
   // not grow, so the reference stays valid).
   g.built = true;
   ProblemBuilder b(*this);
-  b.build_clearance(g.kind, g.other_curve, g.radius, g.other, g.lo, g.hi, 1, g.piece);
+  b.build_clearance(g.kind, g.other_curve, g.radius, g.other, g.lo, g.hi, g.piece);
   g.family.prepare();
 }
 

@@ -468,7 +468,7 @@ void DenseInteriorPoint::solve(Problem& problem, const ConstVectorRef& x0, const
     w.sigma = w.z.cwiseQuotient(w.s);
     w.kkt.triangularView<Eigen::Lower>() = w.hess;
     if (m > 0) {
-      // √Σ once per row (an expression inside the product would take it once per entry).
+      // √Σ once per constraint (inside the product expression it was taken once per entry).
       w.root_sigma = w.sigma.head(m).cwiseSqrt();
       w.jt_scaled = w.jt * w.root_sigma.asDiagonal();
       w.kkt.selfadjointView<Eigen::Lower>().rankUpdate(w.jt_scaled);

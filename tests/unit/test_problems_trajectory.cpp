@@ -374,8 +374,8 @@ TEST(ProblemsTrajectory, AClearanceIsScreenedPieceByPiece) {
   // problem; a path that meets the other UAV later brings a later sub-interval back; and the
   // solved flight keeps D_s from the other UAV for every t (its certificate).
   vp::FlightSpec f = paper_flight(0, 0.3);
-  const vb::Curve2d guess =
-      vp::make_flight_problem(f).trajectory(vp::make_flight_problem(f).initial_guess());
+  const vp::TrajectoryProblem alone = vp::make_flight_problem(f);
+  const vb::Curve2d guess = alone.trajectory(alone.initial_guess());
   const Eigen::Vector2d p4 = guess(4.0), u = guess.derivative_at(4.0, 1).normalized();
   const Eigen::Vector2d n(-u.y(), u.x());
   vb::Curve2d::ControlPoints c(2, 2);

@@ -257,11 +257,11 @@ class TrajectoryProblem final : public solver::Problem {
     Curve2d other_curve;
     double radius = 0.0, lo = 0.0, hi = 0.0;
   };
-  /// The smallest scaled coefficient of the clearance ‖p − q‖ ≥ r on `count` equal
-  /// sub-intervals of [lo, hi] for the curve p: what the clearance family's coefficients would
-  /// be at p's decision vector.
+  /// The smallest scaled coefficient of the clearance ‖p − q‖ ≥ r on the sub-interval [lo, hi]
+  /// for the curve p: what the clearance family's coefficients there would be at p's decision
+  /// vector.
   double clearance_min_coefficient(const Curve2d& p, const Curve2d& q, double radius, double lo,
-                                   double hi, int count) const;
+                                   double hi) const;
   void build_deferred(Group& g);
 
   struct SquaredTerm {
